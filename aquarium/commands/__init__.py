@@ -1,0 +1,1 @@
+"""Subcommands of the ``aquarium`` CLI, one module each (see :mod:`aquarium.cli`)."""

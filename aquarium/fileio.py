@@ -1,0 +1,49 @@
+"""Writing files so that a failure never leaves half an output behind."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+from aquarium.errors import AquariumError
+
+
+def check_writable(path: str | os.PathLike) -> Path:
+    """Fail with one line unless ``path`` can be created: its folder exists and is writable."""
+    path = Path(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    if path.is_dir():
+        raise AquariumError(f"{path}: is a folder, not a file")
+    if not folder.is_dir():
+        raise AquariumError(f"{path}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise AquariumError(f"{path}: folder {folder} is not writable")
+    return path
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; rename it onto ``path`` only on success.
+
+    The temporary name keeps the suffix of ``path`` so that writers choosing a format by
+    extension (OpenCV, imageio) still see it.
+    """
+    path = check_writable(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=path.suffix, dir=path.parent)
+    os.close(fd)
+    tmp_path = Path(tmp)
+    try:
+        yield tmp_path
+        os.replace(tmp_path, path)
+    finally:
+        tmp_path.unlink(missing_ok=True)
+
+
+@contextlib.contextmanager
+def atomic_text(path: str | os.PathLike, newline: str | None = "") -> Iterator:
+    """Open a text file for writing that appears at ``path`` only when the block succeeds."""
+    with atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline=newline) as f:
+        yield f
