@@ -1,0 +1,1 @@
+"""Motion: segmentation of captured tracks, the segment library, the segment graph, scheduling."""
