@@ -48,6 +48,9 @@ from aquarium.pose import BENDS, GX, GZ, POSITION, RY, PoseTrack, rotation_y, wr
 # Poses are read from files holding 1e-4 degree; a bend written as exactly the threshold must
 # not fall out of P through the degree -> radian -> degree round trip.
 _THRESHOLD_SLACK_DEG = 1e-9
+# A heading change must be below the merge threshold by more than float noise: a turn of exactly
+# 15 degrees in a file is not merged, whatever the radian sums happen to round to.
+_HEADING_SLACK_RAD = math.radians(1e-9)
 # The file keeps speeds to 1e-6 m/s; narrower bins would collapse when written.
 _MIN_BIN_WIDTH = 1e-5
 
@@ -138,7 +141,7 @@ def merge_vibrations(
         return vibrations
 
     def below(first: int, last: int) -> bool:
-        return abs(heading[last] - heading[first]) < threshold_rad
+        return abs(heading[last] - heading[first]) < threshold_rad - _HEADING_SLACK_RAD
 
     merged = []
     first, last = vibrations[0]
@@ -158,7 +161,7 @@ def turn_labels(spans: np.ndarray, heading: np.ndarray, threshold_rad: float) ->
     """Rule 6. (M,) labels of vibration runs ``spans`` (M, 2) from the heading change over each."""
     change = heading[spans[:, 1]] - heading[spans[:, 0]] if len(spans) else np.zeros(0)
     turn = np.where(change > 0, "left_turn", "right_turn")
-    return np.where(np.abs(change) < threshold_rad, "acceleration", turn)
+    return np.where(np.abs(change) < threshold_rad - _HEADING_SLACK_RAD, "acceleration", turn)
 
 
 def split_piece(poses: np.ndarray, rules: SegmentationRules) -> list[Span]:
