@@ -379,3 +379,31 @@ def test_track_without_segment_is_one_line():
 def test_rules_reject_a_one_frame_glide():
     with pytest.raises(ValueError):
         SegmentationRules(min_glide_frames=1)
+
+
+def test_every_segment_maps_back_onto_its_source_rows(rng):
+    # Segments of a wandering track, placed back at their first source pose with the inverse
+    # transform written out by hand, give the source rows again (shared boundaries included).
+    pattern = "PPPPP VVV PP VVVV PPPPPP VVVVV PPPPP VV PPPP"
+    n = len(pattern.replace(" ", ""))
+    poses = poses_from_pattern(pattern, np.cumsum(rng.uniform(-8, 12, n)))
+    poses[:, 0] = np.cumsum(rng.uniform(0, 0.004, n))
+    poses[:, 1] = 0.2 + np.cumsum(rng.uniform(-0.001, 0.001, n))
+    poses[:, 2] = np.cumsum(rng.uniform(-0.004, 0.004, n))
+    poses[:, 4] = rng.uniform(-0.1, 0.1, n)
+    source = poses.copy()
+    source[:, 3] = (source[:, 3] + math.pi) % (2 * math.pi) - math.pi  # as a file would wrap it
+    library = segment_track(track_of(source, first_frame=40), "p.csv")
+    assert len(library.segments) >= 7
+    for segment in library.segments:
+        rows = np.arange(segment.first_frame, segment.last_frame + 1) - 40
+        g0, ry0 = source[rows[0], :3], source[rows[0], 3]
+        c, s = math.cos(ry0), math.sin(ry0)
+        x, y, z = segment.poses[:, 0], segment.poses[:, 1], segment.poses[:, 2]
+        world = np.stack([g0[0] + c * x + s * z, g0[1] + y, g0[2] - s * x + c * z], axis=1)
+        np.testing.assert_allclose(world, source[rows, :3], atol=1e-12)
+        heading = ry0 + segment.poses[:, 3]
+        np.testing.assert_allclose(np.cos(heading), np.cos(source[rows, 3]), atol=1e-12)
+        np.testing.assert_allclose(np.sin(heading), np.sin(source[rows, 3]), atol=1e-12)
+        np.testing.assert_array_equal(segment.poses[:, 4:], source[rows, 4:])
+        assert segment.poses[0, 3] == 0.0

@@ -84,8 +84,8 @@ class Span(NamedTuple):
 
 def basic_postures(poses: np.ndarray, threshold_deg: float) -> np.ndarray:
     """Rule 1. ``poses`` (N, 9) radians -> (N,) bool, True where every ``|a_i| <= threshold``."""
-    bends_deg = np.degrees(np.abs(poses[:, BENDS]))
-    return np.all(bends_deg <= threshold_deg + _THRESHOLD_SLACK_DEG, axis=1)
+    limit = math.radians(threshold_deg + _THRESHOLD_SLACK_DEG)
+    return np.all(np.abs(poses[:, BENDS]) <= limit, axis=1)
 
 
 def true_runs(mask: np.ndarray) -> np.ndarray:
@@ -199,12 +199,28 @@ def relative_poses(poses: np.ndarray, heading: np.ndarray) -> np.ndarray:
     becomes ``heading - heading[0]`` (``heading`` (n,) is the continuous heading, radians);
     ``rz`` and the bends are kept.
     """
-    out = np.array(poses, dtype=np.float64, copy=True)
-    offsets = poses[:, POSITION] - poses[0, POSITION]
-    # Row vectors: (R v)^T = v^T R^T.
-    out[:, POSITION] = offsets @ rotation_y(-heading[0]).T
-    out[:, RY] = heading - heading[0]
-    return out
+    return spans_relative_poses(poses, heading, np.array([[0, len(poses) - 1]]))[0]
+
+
+def spans_relative_poses(
+    poses: np.ndarray, heading: np.ndarray, spans: np.ndarray
+) -> list[np.ndarray]:
+    """The poses of every span, each in the frame of its own first pose, in one pass.
+
+    ``poses`` (N, 9) radians and ``heading`` (N,) radians (continuous) of one piece of track;
+    ``spans`` (K, 2) inclusive row ranges, which may share rows. Returns K arrays (n_k, 9),
+    as :func:`relative_poses` of each span.
+    """
+    lengths = spans[:, 1] - spans[:, 0] + 1
+    ends = np.cumsum(lengths)
+    # rows: the row indices of all spans one after the other; first: each row's span start
+    first = np.repeat(spans[:, 0], lengths)
+    rows = first + np.arange(ends[-1]) - np.repeat(ends - lengths, lengths)
+    out = poses[rows]  # fancy indexing: a new array
+    offsets = out[:, POSITION] - poses[first][:, POSITION]
+    out[:, POSITION] = np.einsum("mij,mj->mi", rotation_y(-heading[first]), offsets)
+    out[:, RY] = heading[rows] - heading[first]
+    return np.split(out, ends[:-1])
 
 
 def speed_bin_edges(boundary_speeds: np.ndarray, n_bins: int) -> np.ndarray:
@@ -293,8 +309,12 @@ def segment_track(
                 continue
             heading = continuous_heading(poses[:, RY])
             speed = horizontal_speed(poses[:, POSITION], fps)
-            for span in split_piece(poses, rules):
-                part = slice(span.first, span.last + 1)
+            spans = split_piece(poses, rules)
+            if not spans:
+                continue
+            bounds = np.array([(span.first, span.last) for span in spans])
+            relative = spans_relative_poses(poses, heading, bounds)
+            for span, span_poses in zip(spans, relative, strict=True):
                 segments.append(
                     Segment(
                         id=len(segments),
@@ -304,7 +324,7 @@ def segment_track(
                         last_frame=int(frame[piece][span.last]),
                         v_begin=float(speed[span.first]),
                         v_end=float(speed[span.last]),
-                        poses=relative_poses(poses[part], heading[part]),
+                        poses=span_poses,
                         fish=fish,
                     )
                 )
