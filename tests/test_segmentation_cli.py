@@ -99,6 +99,10 @@ def _write(path, text):
             "a0_deg is nan",
         ),
         (
+            lambda d: _write(d / "one.csv", ",".join(HEADER) + "\n0,0,0,0,0,0,0,0,0,0,0\n"),
+            "fewer than two distinct frames",
+        ),
+        (
             lambda d: _write(
                 d / "bent.csv",
                 ",".join(HEADER)
@@ -134,3 +138,19 @@ def test_bad_options_exit_2(tmp_path, poses_csv, capsys, option):
         main(["segment", str(poses_csv), "--out", str(tmp_path / "l.json"), *option])
     assert info.value.code == 2
     assert option[0] in capsys.readouterr().err
+
+
+def test_several_fish_are_segmented_one_by_one(tmp_path, capsys):
+    one = _swim_track(2)
+    n = len(one)
+    frame = np.tile(np.arange(n), 2)
+    path = tmp_path / "school.csv"
+    fish = np.repeat(["7", "3"], n)
+    write_poses(path, np.concatenate([one, one]), fps=FPS, frame=frame, extra={"fish": fish})
+    out = tmp_path / "library.json"
+    assert main(["segment", str(path), "--out", str(out)]) == 0
+    segments = read_library(out).segments
+    per_fish = {f: [(s.label, s.first_frame) for s in segments if s.fish == f] for f in "73"}
+    assert per_fish["7"] == per_fish["3"] and len(per_fish["7"]) == 5
+    assert [s.id for s in segments] == list(range(10))
+    assert "2 fish" in capsys.readouterr().out

@@ -37,12 +37,14 @@ def register(subparsers) -> None:
     )
     parser.add_argument(
         "--basic-threshold-deg",
+        metavar="DEG",
         type=positive_float,
         default=4.0,
         help="a frame is a basic posture when every |a_i| is at most this (default 4)",
     )
     parser.add_argument(
         "--merge-threshold-deg",
+        metavar="DEG",
         type=positive_float,
         default=15.0,
         help="vibrations merge while the heading changes less than this; above it a run is a "
@@ -50,18 +52,21 @@ def register(subparsers) -> None:
     )
     parser.add_argument(
         "--min-glide-frames",
+        metavar="N",
         type=_glide_frames,
         default=4,
         help="basic frames in a row that make a deceleration segment (default 4)",
     )
     parser.add_argument(
         "--speed-bins",
+        metavar="N",
         type=positive_int,
         default=3,
         help="number of equal-width speed bins for connecting segments (default 3)",
     )
     parser.add_argument(
         "--body-length",
+        metavar="METRES",
         type=positive_float,
         default=0.2,
         help="body length of the captured fish in metres (default 0.2)",

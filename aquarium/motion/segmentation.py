@@ -46,7 +46,7 @@ from aquarium.motion.library import Segment, SegmentLibrary
 from aquarium.pose import BENDS, GX, GZ, POSITION, RY, PoseTrack, rotation_y, wrap_angle
 
 # Poses are read from files holding 1e-4 degree; a bend written as exactly the threshold must
-# not fall out of P through the degree -> radian -> degree round trip.
+# not fall out of P through the rounding of the degree -> radian conversion.
 _THRESHOLD_SLACK_DEG = 1e-9
 # A heading change must be below the merge threshold by more than float noise: a turn of exactly
 # 15 degrees in a file is not merged, whatever the radian sums happen to round to.
@@ -265,7 +265,9 @@ def frame_rate(track: PoseTrack, source: str) -> float:
     frame = track.frame - track.frame.mean()
     time = track.time_s - track.time_s.mean()
     variance = float(frame @ frame)
-    seconds_per_frame = float(frame @ time) / variance if variance > 0 else 0.0
+    if variance == 0:
+        raise AquariumError(f"{source}: fewer than two distinct frames: no frame rate")
+    seconds_per_frame = float(frame @ time) / variance
     if seconds_per_frame <= 0:
         raise AquariumError(f"{source}: time_s does not grow with frame: no frame rate")
     return 1.0 / seconds_per_frame
