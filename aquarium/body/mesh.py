@@ -1,0 +1,198 @@
+"""Tessellations of the fish as constant control-net combinations (the renderer's vertex data).
+
+A :class:`FishMesh` vertex is ``Σ_k weights[k] · P[indices[k]]`` for a flattened control net
+``P`` (n_control, 3); its tangents use ``weights_du`` and ``weights_dv`` the same way and its
+normal is ``normalize(cross(S_u, S_v))``, pointing out of the body. The GPU does the same sums
+with the nets in a texture; :meth:`FishMesh.evaluate` is the CPU reference.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse
+
+from aquarium.body.fins import FinArrays
+from aquarium.body.net import BodyNet
+
+TERMS = 12  # non-zero weights per vertex: (3 + 1) along u × (2 + 1) around v
+PART_BODY = 0
+PART_FIN = 1
+
+
+@dataclass(frozen=True, eq=False)
+class FishMesh:
+    """One level of detail. V vertices, T triangles.
+
+    Attributes
+    ----------
+    indices : (V, 12) int32, indices into the flattened control net.
+    weights : (V, 12) float32, position weights (sum to 1).
+    weights_du, weights_dv : (V, 12) float32, weights of the two tangents.
+    uv : (V, 2) float32; body: u along [0, 1], v around [0, 1]; fins: along the fin, base→tip.
+    part : (V,) uint8, 0 body, 1 fin.
+    triangles : (T, 3) uint32, counter-clockwise seen from outside (from the normal's side).
+    n_control : points in the control net the indices refer to.
+    along, around : the body tessellation it was built with.
+    """
+
+    indices: np.ndarray
+    weights: np.ndarray
+    weights_du: np.ndarray
+    weights_dv: np.ndarray
+    uv: np.ndarray
+    part: np.ndarray
+    triangles: np.ndarray
+    n_control: int
+    along: int
+    around: int
+    _exact: tuple[np.ndarray, np.ndarray, np.ndarray] = field(repr=False)
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self.indices)
+
+    @property
+    def n_triangles(self) -> int:
+        return len(self.triangles)
+
+    @cached_property
+    def _matrices(self) -> tuple[scipy.sparse.csr_matrix, ...]:
+        rows = np.repeat(np.arange(self.n_vertices), TERMS)
+        cols = self.indices.ravel()
+        shape = (self.n_vertices, self.n_control)
+        return tuple(
+            scipy.sparse.csr_matrix((w.ravel(), (rows, cols)), shape=shape) for w in self._exact
+        )
+
+    def _apply(self, matrix: scipy.sparse.csr_matrix, nets: np.ndarray) -> np.ndarray:
+        count = len(nets)
+        flat = np.transpose(nets, (1, 0, 2)).reshape(self.n_control, count * 3)
+        return np.transpose((matrix @ flat).reshape(self.n_vertices, count, 3), (1, 0, 2))
+
+    def evaluate(self, nets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Positions (K, V, 3) and unit outward normals (K, V, 3) for control nets
+        (K, n_control, 3) (or one net (n_control, 3), giving (V, 3) each)."""
+        nets = np.asarray(nets, dtype=np.float64)
+        single = nets.ndim == 2
+        nets = np.atleast_3d(nets) if not single else nets[None]
+        position, du, dv = (self._apply(m, nets) for m in self._matrices)
+        normal = np.cross(du, dv)
+        normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
+        if single:
+            return position[0], normal[0]
+        return position, normal
+
+    def positions(self, nets: np.ndarray) -> np.ndarray:
+        """Positions only, (K, V, 3) for nets (K, n_control, 3) or (V, 3) for one net."""
+        nets = np.asarray(nets, dtype=np.float64)
+        if nets.ndim == 2:
+            return self._apply(self._matrices[0], nets[None])[0]
+        return self._apply(self._matrices[0], nets)
+
+
+def body_parameters(along: int, around: int) -> tuple[np.ndarray, np.ndarray]:
+    """Parameter rows ``u`` (along + 1,) and columns ``v`` (around + 1,) of a body grid.
+
+    Rows are denser towards both ends, where the round snout and peduncle curve most."""
+    t = np.linspace(0.0, 1.0, along + 1)
+    u = 0.5 * t + 0.5 * (0.5 - 0.5 * np.cos(np.pi * t))
+    v = np.linspace(0.0, 1.0, around + 1)
+    return u, v
+
+
+def body_arrays(net: BodyNet, along: int, around: int):
+    """Body vertices and triangles: returns ``index, weight, weight_du, weight_dv`` (V, 12),
+    ``uv`` (V, 2) and ``triangles`` (T, 3).
+
+    Vertex order: the snout pole, rows 1 .. along-1 of ``around + 1`` vertices each (the seam
+    column is duplicated, v = 0 and v = 1, so uv is continuous; the two share position and
+    normal), then the tail pole.
+    """
+    if along < 2 or around < 3:
+        raise ValueError("a body mesh needs along >= 2 and around >= 3")
+    u, v = body_parameters(along, around)
+    uu, vv = np.meshgrid(u[1:-1], v, indexing="ij")
+    index, r, r_u, r_v = net.surface_basis(uu.ravel(), vv.ravel())
+    # At a pole the ring has shrunk to a point and S_v = 0. The tangent plane there is spanned
+    # by S_u taken at two quarter-turns apart (S_u is radial at the round ends); the order is
+    # chosen so that the cross product points forward at the snout and backward at the tail.
+    pole_u = np.array([0.0, 0.0, 1.0, 1.0])
+    pole_v = np.array([0.0, 0.25, 0.0, 0.25])
+    p_index, p_r, p_ru, _ = net.surface_basis(pole_u, pole_v)
+    # Pole positions: the basis at u = 0 (or 1) uses only the end ring, whatever v is.
+    snout = (p_index[0], p_r[0], p_ru[0], _aligned(p_index[1], p_ru[1], p_index[0]))
+    tail = (p_index[2], p_r[2], _aligned(p_index[3], p_ru[3], p_index[2]), p_ru[2])
+    index = np.concatenate([snout[0][None], index, tail[0][None]])
+    weight = np.concatenate([snout[1][None], r, tail[1][None]])
+    weight_du = np.concatenate([snout[2][None], r_u, tail[2][None]])
+    weight_dv = np.concatenate([snout[3][None], r_v, tail[3][None]])
+    uv = np.concatenate([[[0.0, 0.5]], np.stack([uu.ravel(), vv.ravel()], -1), [[1.0, 0.5]]])
+    triangles = _grid_triangles(along, around)
+    return index, weight, weight_du, weight_dv, uv, triangles
+
+
+def _aligned(index: np.ndarray, weight: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Weights (12,) over ``index`` re-expressed over the index list ``target`` (12,).
+
+    Two basis rows at the same u but different v touch different ring points; a pole vertex
+    has one index list, so the second tangent's points are merged into the first's slots where
+    they coincide. Points absent from ``target`` must carry zero weight."""
+    out = np.zeros(len(target))
+    for i, w in zip(index, weight, strict=True):
+        if w == 0.0:
+            continue
+        slots = np.flatnonzero(target == i)
+        if slots.size == 0:
+            raise ValueError("pole tangent needs a control point outside the vertex's list")
+        out[slots[0]] += w
+    return out
+
+
+def _grid_triangles(along: int, around: int) -> np.ndarray:
+    """Triangles (T, 3) of the body grid with poles, counter-clockwise seen from outside."""
+    cols = around + 1
+    rows = along - 1  # rows of ring vertices between the poles
+    first = 1
+    tail = 1 + rows * cols
+    j = np.arange(around)
+    parts = [np.stack([np.zeros(around, dtype=np.int64), first + j, first + j + 1], -1)]
+    for row in range(rows - 1):
+        a = first + row * cols + j
+        b = a + cols
+        parts.append(np.stack([a, b, a + 1], -1))
+        parts.append(np.stack([b, b + 1, a + 1], -1))
+    last = first + (rows - 1) * cols + j
+    parts.append(np.stack([last, np.full(around, tail), last + 1], -1))
+    return np.concatenate(parts)
+
+
+def build_mesh(net: BodyNet, fins: FinArrays, along: int, around: int) -> FishMesh:
+    """Combine the body grid and the fin plates into one :class:`FishMesh`."""
+    b_index, b_w, b_du, b_dv, b_uv, b_tri = body_arrays(net, along, around)
+    pad = TERMS - fins.index.shape[1]
+    f_index = np.pad(fins.index, ((0, 0), (0, pad)))
+    f_w, f_du, f_dv = (
+        np.pad(w, ((0, 0), (0, pad))) for w in (fins.weight, fins.weight_d1, fins.weight_d2)
+    )
+    index = np.concatenate([b_index, f_index])
+    exact = tuple(np.concatenate(pair) for pair in ((b_w, f_w), (b_du, f_du), (b_dv, f_dv)))
+    part = np.concatenate(
+        [np.full(len(b_index), PART_BODY, np.uint8), np.full(len(f_index), PART_FIN, np.uint8)]
+    )
+    triangles = np.concatenate([b_tri, fins.triangles + len(b_index)])
+    return FishMesh(
+        indices=index.astype(np.int32),
+        weights=exact[0].astype(np.float32),
+        weights_du=exact[1].astype(np.float32),
+        weights_dv=exact[2].astype(np.float32),
+        uv=np.concatenate([b_uv, fins.uv]).astype(np.float32),
+        part=part,
+        triangles=triangles.astype(np.uint32),
+        n_control=net.n_control,
+        along=along,
+        around=around,
+        _exact=exact,
+    )

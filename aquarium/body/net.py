@@ -1,0 +1,205 @@
+"""The body's NURBS control net and how it follows the skeleton.
+
+The body surface is a tensor-product NURBS: cubic and clamped along ``u`` (snout to joint 7),
+rational quadratic and closed around ``v`` (four exact quarter arcs, see
+:func:`aquarium.body.nurbs.ellipse_ring`). The control net is a stack of *rings*; ring ``r``
+is an ellipse of half-axes ``(half_width[r], half_height[r])`` centred at station
+``stations[r]`` on the bent skeleton polyline and oriented with its link. A ring stores 8
+distinct points (the 9th of the quadratic circle repeats the first), so the flattened net has
+``8 * n_rings`` points, ring-major: point ``8 r + j``.
+
+Ring ``j`` = 0 lies on the fish's left (``v = 0``), 2 on the back (``v = 1/4``), 4 on the right
+(``v = 1/2``), 6 on the belly (``v = 3/4``), so that ``cross(S_u, S_v)`` points out of the body.
+
+The first and last rings have zero radius (the surface closes to a point at the snout and at
+joint 7); the second ring sits at the snout station as well, and the second-to-last at joint 7,
+which makes both ends round rather than pointed. Rings are placed at the Greville abscissae of
+the ``u`` knots, so for a straight fish the body station at parameter ``u`` is ``u`` itself
+(away from the two end caps) and ``u(joint 2) = 2/7``. Every ring whose basis function is
+non-zero anywhere ahead of joint 2 belongs to the rigid head: it is placed along the head axis
+(in the G, ry, rz frame only), even where its station lies a little behind joint 2, so the head
+surface never deforms.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from aquarium.body import nurbs
+from aquarium.body.shape import FishShape
+from aquarium.body.skeleton import (
+    G_STATION,
+    JOINT_STATIONS,
+    link_angles,
+    link_directions,
+    local_joints,
+)
+from aquarium.pose import POSITION, RY, RZ, body_rotation
+
+DEGREE_U = 3
+DEGREE_V = 2
+RING = 8  # distinct control points per ring
+# Interior knots along the body (stations); one sits exactly at joint 2 so that the head rings
+# end there, and knots are denser where the profile curves most (snout, head base, peduncle).
+INTERIOR_KNOTS_U = np.array(
+    [0.06, 0.13, 0.2, G_STATION, 0.33, 0.38, 3 / 7, 0.5, 4 / 7, 0.64, 5 / 7, 0.8, 0.9, 0.95]
+)
+
+
+@dataclass(frozen=True)
+class BodyNet:
+    """Control-net layout of one :class:`FishShape` (stations, links, half-axes, knots).
+
+    Attributes (R = number of rings)
+    ----------
+    shape : the fish shape it was fitted to.
+    stations : (R,) ring stations, fractions of L.
+    links : (R,) int, the skeleton link each ring rides on (0 = rigid head).
+    half_width, half_height : (R,) ring half-axes in metres at ``shape.length``.
+    """
+
+    shape: FishShape
+
+    @cached_property
+    def knots_u(self) -> np.ndarray:
+        """(R + 4,) clamped cubic knots along the body."""
+        return nurbs.clamped_knots(INTERIOR_KNOTS_U, DEGREE_U)
+
+    @cached_property
+    def _ring(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return nurbs.ellipse_ring()
+
+    @property
+    def knots_v(self) -> np.ndarray:
+        """(12,) knots around the body."""
+        return self._ring[0]
+
+    @property
+    def ring_pattern(self) -> np.ndarray:
+        """(8, 2) unit-square ring coordinates (along left, along up)."""
+        return self._ring[1][:RING]
+
+    @property
+    def n_rings(self) -> int:
+        return len(self.knots_u) - DEGREE_U - 1
+
+    @property
+    def n_control(self) -> int:
+        """Points in one flattened control net."""
+        return self.n_rings * RING
+
+    @cached_property
+    def weights(self) -> np.ndarray:
+        """(R, 9) control-point weights of the surface (1 along u; 1, √2/2, … around)."""
+        return np.broadcast_to(self._ring[2], (self.n_rings, 9)).copy()
+
+    @cached_property
+    def stations(self) -> np.ndarray:
+        stations = nurbs.greville_abscissae(self.knots_u, DEGREE_U)
+        stations[1] = 0.0  # round snout: the second ring stands at the tip
+        stations[-2] = 1.0  # round peduncle end at joint 7
+        return stations
+
+    @cached_property
+    def head_rings(self) -> np.ndarray:
+        """(R,) bool: rings whose basis support reaches ahead of joint 2 (u < 2/7)."""
+        return self.knots_u[: self.n_rings] < G_STATION
+
+    @cached_property
+    def links(self) -> np.ndarray:
+        links = np.searchsorted(JOINT_STATIONS, self.stations, side="right") - 1
+        links = np.clip(links, 0, len(JOINT_STATIONS) - 2)
+        links[self.head_rings] = 0
+        return links
+
+    @cached_property
+    def _half_axes(self) -> tuple[np.ndarray, np.ndarray]:
+        return _fit_half_axes(self.knots_u, self.stations, self.shape)
+
+    @property
+    def half_width(self) -> np.ndarray:
+        return self._half_axes[0]
+
+    @property
+    def half_height(self) -> np.ndarray:
+        return self._half_axes[1]
+
+    def point_index(self, ring: np.ndarray, j: np.ndarray) -> np.ndarray:
+        """Flattened net index of ring point ``j`` (taken modulo 8) of ring ``ring``."""
+        return np.asarray(ring) * RING + np.asarray(j) % RING
+
+    def surface_basis(
+        self, u: np.ndarray, v: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Rational basis at ``(u, v)`` (N,): ``index`` (N, 12) into the flattened net and
+        ``R``, ``R_u``, ``R_v`` (N, 12) (see :func:`aquarium.body.nurbs.surface_basis`)."""
+        index, r, r_u, r_v = nurbs.surface_basis(
+            self.knots_u, DEGREE_U, self.knots_v, DEGREE_V, self.weights, u, v
+        )
+        ring, j = np.divmod(index, 9)
+        return self.point_index(ring, j), r, r_u, r_v
+
+    def _ring_frames(self, poses: np.ndarray, lengths: np.ndarray | None) -> np.ndarray:
+        """Ring frames (K, R, 3, 3) in the fish frame: rows are the ring centre, the scaled left
+        half-axis ``a · left`` and the scaled up half-axis ``b · up`` (metres)."""
+        base = self.shape.length
+        joints = local_joints(poses, base)  # (K, 6, 3)
+        tail, left = link_directions(link_angles(poses))  # (K, 5, 3) each
+        links = self.links
+        offset = (self.stations - JOINT_STATIONS[links]) * base  # along the ring's link (m)
+        frames = np.zeros((len(poses), self.n_rings, 3, 3))
+        frames[:, :, 0] = joints[:, links, :] + offset[None, :, None] * tail[:, links, :]
+        frames[:, :, 1] = left[:, links, :] * self.half_width[None, :, None]
+        frames[:, :, 2, 1] = self.half_height[None, :]  # up is +y for every link (no roll)
+        if lengths is not None:
+            scale = np.asarray(lengths, dtype=np.float64) / base
+            frames *= np.broadcast_to(scale, poses.shape[:1])[:, None, None, None]
+        return frames
+
+    @cached_property
+    def _pattern(self) -> np.ndarray:
+        """(8, 3): ring point j = pattern[j] @ frame, i.e. centre + cx·(a left) + cy·(b up)."""
+        return np.concatenate([np.ones((RING, 1)), self.ring_pattern], axis=1)
+
+    def local_nets(self, poses: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
+        """Control nets in the fish frame (K, R, 8, 3), metres, G at the origin."""
+        poses = np.atleast_2d(np.asarray(poses, dtype=np.float64))
+        return self._pattern @ self._ring_frames(poses, lengths)
+
+    def control_nets(self, poses: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
+        """World control nets (K, 8 R, 3) float64, metres, for poses (K, 9) and optional
+        per-fish body lengths (K,) metres (a uniform scale about G; None = shape.length)."""
+        poses = np.atleast_2d(np.asarray(poses, dtype=np.float64))
+        frames = self._ring_frames(poses, lengths)
+        rotation = body_rotation(poses[:, RY], poses[:, RZ])  # (K, 3, 3)
+        # Rotate the ring frames, not the ring points: each point is linear in its frame.
+        count = len(poses)
+        frames = (frames.reshape(count, -1, 3) @ np.swapaxes(rotation, 1, 2)).reshape(frames.shape)
+        frames[:, :, 0] += poses[:, None, POSITION]
+        return (self._pattern @ frames).reshape(count, -1, 3)
+
+
+def _fit_half_axes(
+    knots: np.ndarray, stations: np.ndarray, shape: FishShape
+) -> tuple[np.ndarray, np.ndarray]:
+    """Ring half-axes (R,), (R,) such that the straight body's cross-sections follow the
+    shape's width and height profiles (least squares over dense samples of u).
+
+    For a straight fish the rings are coaxial and the u-weights are 1, so the cross-section at
+    ``u`` is an exact ellipse at station ``Σ N_r(u) s_r`` with half-axes ``Σ N_r(u) a_r``: a
+    linear problem in the half-axes. The end rings are held at zero so the body closes."""
+    u = np.linspace(0.0, 1.0, 801)[1:-1]
+    spans, values, _ = nurbs.basis_functions(knots, DEGREE_U, u)
+    basis = np.zeros((len(u), len(stations)))
+    columns = (spans - DEGREE_U)[:, None] + np.arange(DEGREE_U + 1)
+    np.put_along_axis(basis, columns, values, axis=1)
+    s = basis @ stations
+    inner = basis[:, 1:-1]
+    result = []
+    for target in (shape.width(s) / 2, shape.height(s) / 2):
+        solution, *_ = np.linalg.lstsq(inner, target, rcond=None)
+        result.append(np.concatenate([[0.0], np.maximum(solution, 0.0), [0.0]]))
+    return result[0], result[1]
