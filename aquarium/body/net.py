@@ -42,6 +42,7 @@ from aquarium.pose import POSITION, RY, RZ, body_rotation
 DEGREE_U = 3
 DEGREE_V = 2
 RING = 8  # distinct control points per ring
+SMOOTHING = 0.5  # weight of the half-axis smoothness rows in the profile fit
 # Interior knots along the body (stations); one sits exactly at joint 2 so that the head rings
 # end there, and knots are denser where the profile curves most (snout, head base, peduncle).
 INTERIOR_KNOTS_U = np.array(
@@ -192,14 +193,23 @@ def _fit_half_axes(
     ``u`` is an exact ellipse at station ``Σ N_r(u) s_r`` with half-axes ``Σ N_r(u) a_r``: a
     linear problem in the half-axes. The end rings are held at zero so the body closes."""
     u = np.linspace(0.0, 1.0, 801)[1:-1]
+    u = u[u < 0.97]  # let the round cap at joint 7 close on its own
     spans, values, _ = nurbs.basis_functions(knots, DEGREE_U, u)
     basis = np.zeros((len(u), len(stations)))
     columns = (spans - DEGREE_U)[:, None] + np.arange(DEGREE_U + 1)
     np.put_along_axis(basis, columns, values, axis=1)
     s = basis @ stations
     inner = basis[:, 1:-1]
+    # A light penalty on the second differences of the half-axes keeps the rings from
+    # wiggling where few samples constrain them (the caps).
+    count = inner.shape[1]
+    smooth = SMOOTHING * (
+        np.eye(count)[:-2] - 2 * np.eye(count, k=1)[:-2] + np.eye(count, k=2)[:-2]
+    )
+    system = np.concatenate([inner, smooth])
     result = []
     for target in (shape.width(s) / 2, shape.height(s) / 2):
-        solution, *_ = np.linalg.lstsq(inner, target, rcond=None)
+        rhs = np.concatenate([target, np.zeros(len(smooth))])
+        solution, *_ = np.linalg.lstsq(system, rhs, rcond=None)
         result.append(np.concatenate([[0.0], np.maximum(solution, 0.0), [0.0]]))
     return result[0], result[1]
