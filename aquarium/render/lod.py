@@ -1,0 +1,58 @@
+"""Level of detail by projected size, vectorised over fish.
+
+Each mesh level has a typical edge length relative to the body length (measured once on the
+straight fish). A fish is drawn with the coarsest level whose edges on screen stay below a
+target in pixels, so outlines look smooth at any size while small fish cost few triangles
+(on a software rasteriser the cost is mostly per triangle, NOTES-GL.md).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aquarium.body import FishMesh
+
+TARGET_EDGE_PX = 9.0
+
+
+def relative_edge_lengths(
+    meshes: list[FishMesh], rest_net: np.ndarray, length: float
+) -> np.ndarray:
+    """(n_levels,) the mean body edge length of each mesh on ``rest_net`` (n_control, 3), as a
+    fraction of the body ``length`` (m). Finest first, so the values increase."""
+    out = []
+    for mesh in meshes:
+        positions = mesh.positions(rest_net)
+        body = mesh.triangles[np.all(mesh.part[mesh.triangles] == 0, axis=1)]
+        corners = positions[body]  # (T, 3, 3)
+        edges = np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=-1)
+        out.append(edges.mean() / length)
+    return np.asarray(out)
+
+
+def choose_levels(
+    screen_lengths: np.ndarray, relative_edges: np.ndarray, target_px: float = TARGET_EDGE_PX
+) -> np.ndarray:
+    """(K,) int level per fish: the coarsest level whose edges span at most ``target_px``.
+
+    ``screen_lengths`` (K,) are the fish's projected body lengths in pixels;
+    ``relative_edges`` (n_levels,) increasing, from :func:`relative_edge_lengths`. A fish too
+    big for every level gets level 0 (the finest).
+    """
+    edge_px = screen_lengths[:, None] * relative_edges[None, :]  # (K, n_levels)
+    fits = edge_px <= target_px
+    # The coarsest fitting level is the last True along each row; none fits -> 0.
+    coarsest = len(relative_edges) - 1 - np.argmax(fits[:, ::-1], axis=1)
+    return np.where(fits.any(axis=1), coarsest, 0)
+
+
+def bin_by_level(levels: np.ndarray, n_levels: int) -> tuple[np.ndarray, np.ndarray]:
+    """Fish indices grouped by level: ``order`` (M,) int32 fish indices sorted by level
+    (stable, so fish keep their order within a level) and ``starts`` (n_levels + 1,) such that
+    level l draws ``order[starts[l]:starts[l + 1]]``. Fish with level -1 (culled) are left out.
+    """
+    visible = np.flatnonzero(levels >= 0)
+    order = visible[np.argsort(levels[visible], kind="stable")].astype(np.int32)
+    counts = np.bincount(levels[visible], minlength=n_levels)
+    starts = np.concatenate([[0], np.cumsum(counts)])
+    return order, starts

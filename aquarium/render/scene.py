@@ -1,0 +1,125 @@
+"""The whole picture: tank, fish and water, drawn for one camera into one framebuffer.
+
+A :class:`Scene` owns the GPU resources of its passes; it draws into any framebuffer, so an
+offscreen :class:`~aquarium.render.context.RenderTarget` and a window's screen share the code.
+After :meth:`Scene.render` the frame block stays bound, so markers can be drawn on top with
+``scene.markers``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from aquarium.body import FishModel
+from aquarium.render.appearance import FishAppearance, fish_appearance
+from aquarium.render.cameras import Camera
+from aquarium.render.context import RenderTarget
+from aquarium.render.fish_pass import FishPass
+from aquarium.render.marker_pass import MarkerPass
+from aquarium.render.tank_pass import TankPass
+from aquarium.render.uniforms import FRAME
+from aquarium.tank import DEFAULT_TANK, Tank
+
+
+@dataclass(frozen=True)
+class Lighting:
+    """Light and water. Colours rgb 0..1; ``light_direction`` points towards the light."""
+
+    light_direction: tuple[float, float, float] = (0.25, 1.0, 0.30)
+    light_colour: tuple[float, float, float] = (1.0, 0.96, 0.88)
+    ambient_top: tuple[float, float, float] = (0.30, 0.40, 0.43)
+    ambient_bottom: tuple[float, float, float] = (0.20, 0.18, 0.14)
+    water_colour: tuple[float, float, float] = (0.07, 0.24, 0.27)
+    extinction_per_m: float = 1.4
+    depth_darkening: float = 0.35
+    background: tuple[float, float, float] = (0.035, 0.04, 0.045)
+
+
+class Scene:
+    """Tank + fish + markers.
+
+    Parameters
+    ----------
+    ctx : the GL context (offscreen or a window's).
+    tank : the tank to draw.
+    model : the fish body model (default: the 0.2 m carp).
+    seed : seeds the gravel.
+    lighting : light and water.
+    """
+
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        tank: Tank = DEFAULT_TANK,
+        model: FishModel | None = None,
+        seed: int = 0,
+        lighting: Lighting | None = None,
+    ):
+        self.ctx = ctx
+        self.tank = tank
+        self.lighting = lighting or Lighting()
+        self.frame_block = ctx.buffer(reserve=FRAME.dtype.itemsize, dynamic=True)
+        self.tank_pass = TankPass(ctx, tank, seed=seed)
+        self.fish = FishPass(ctx, model if model is not None else FishModel())
+        self.markers = MarkerPass(ctx)
+
+    def set_fish_looks(self, n_fish: int, seed: int = 0) -> FishAppearance:
+        """Give ``n_fish`` fish their varieties and patterns (seeded); returns them."""
+        appearance = fish_appearance(n_fish, seed=seed)
+        if n_fish:
+            self.fish.set_appearance(appearance)
+        return appearance
+
+    def frame_values(self, camera: Camera) -> bytes:
+        """The packed frame block for ``camera``."""
+        lit = self.lighting
+        direction = np.asarray(lit.light_direction, dtype=np.float64)
+        return FRAME.pack(
+            view_projection=camera.view_projection,
+            camera=camera.ray_uniform,
+            light_direction=np.append(direction / np.linalg.norm(direction), 0.0),
+            light_colour=np.append(lit.light_colour, 1.0),
+            ambient_top=np.append(lit.ambient_top, 1.0),
+            ambient_bottom=np.append(lit.ambient_bottom, 1.0),
+            water_colour=np.append(lit.water_colour, lit.extinction_per_m),
+            tank_lower=np.append(self.tank.lower, 1.0),
+            tank_upper=np.append(self.tank.upper, 1.0),
+            viewport=np.asarray(camera.size, dtype=np.float64),
+            depth_darkening=lit.depth_darkening,
+        )
+
+    def render(
+        self,
+        target: RenderTarget | moderngl.Framebuffer,
+        camera: Camera,
+        poses: np.ndarray | None = None,
+        lengths: np.ndarray | None = None,
+    ) -> None:
+        """Clear ``target`` and draw the tank with fish ``poses`` (K, 9) radians of
+        ``lengths`` (K,) m (None: the model's length) seen by ``camera``."""
+        if isinstance(target, RenderTarget):
+            target.clear(self.lighting.background)
+        else:
+            target.use()
+            target.clear(*self.lighting.background, 1.0, depth=1.0)
+        self.ctx.viewport = (0, 0, *camera.size)
+        self.frame_block.write(self.frame_values(camera))
+        self.frame_block.bind_to_uniform_block(FRAME.binding)
+        self.tank_pass.draw_opaque()
+        if poses is not None and len(poses):
+            poses = np.asarray(poses, dtype=np.float64).reshape(-1, 9)
+            if lengths is None:
+                lengths = np.full(len(poses), self.fish.model.shape.length)
+            self.fish.draw(camera, poses, np.asarray(lengths, dtype=np.float64))
+        else:
+            self.fish.triangles_drawn = 0
+        self.tank_pass.draw_water_surface()
+
+    def release(self) -> None:
+        self.tank_pass.release()
+        self.fish.release()
+        self.markers.release()
+        self.frame_block.release()

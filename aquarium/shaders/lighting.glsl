@@ -1,0 +1,54 @@
+// Lighting and water shared by every pass. Needs frame_block.glsl included first.
+//
+// The water is a box of tinted, slightly murky water: light reaching a point is dimmed with its
+// depth below the surface, and what the camera sees is mixed towards the water colour with the
+// length of the ray's path through the water (Beer-Lambert), which makes depth readable.
+
+// Length (m) of the camera ray's path inside the tank before it reaches world point p.
+float water_path(vec3 p) {
+    vec3 dir;
+    vec3 origin;
+    if (camera.w > 0.5) {
+        origin = camera.xyz;
+        dir = normalize(p - origin);
+    } else {
+        dir = camera.xyz;
+        origin = p - 10.0 * dir;
+    }
+    // Slab test. An axis-aligned ray has zero components; nudge them so 1/dir stays finite
+    // (0 * inf would be NaN for a point on a slab plane).
+    vec3 inv = 1.0 / mix(dir, vec3(1e-6), lessThan(abs(dir), vec3(1e-6)));
+    vec3 t0 = (tank_lower.xyz - origin) * inv;
+    vec3 t1 = (tank_upper.xyz - origin) * inv;
+    vec3 tmin = min(t0, t1);
+    float enter = max(max(tmin.x, tmin.y), max(tmin.z, 0.0));
+    float reach = dot(p - origin, dir);
+    return max(reach - enter, 0.0);
+}
+
+vec3 through_water(vec3 colour, vec3 p) {
+    float transmitted = exp(-water_colour.a * water_path(p));
+    return mix(water_colour.rgb, colour, transmitted);
+}
+
+vec3 towards_camera(vec3 p) {
+    return camera.w > 0.5 ? normalize(camera.xyz - p) : -camera.xyz;
+}
+
+// Light arriving at p: dimmer deeper down (the surface is at tank_upper.y).
+float depth_light(vec3 p) {
+    float depth = clamp((tank_upper.y - p.y) / (tank_upper.y - tank_lower.y), 0.0, 1.0);
+    return 1.0 - depth_darkening * depth;
+}
+
+// Diffuse + hemisphere ambient + a Blinn-Phong highlight.
+vec3 shade(vec3 p, vec3 n, vec3 albedo, float specular, float shininess) {
+    vec3 l = light_direction.xyz;
+    vec3 v = towards_camera(p);
+    float diffuse = max(dot(n, l), 0.0);
+    vec3 ambient = mix(ambient_bottom.rgb, ambient_top.rgb, 0.5 + 0.5 * n.y);
+    vec3 h = normalize(l + v);
+    float highlight = pow(max(dot(n, h), 0.0), shininess) * step(0.0, dot(n, l));
+    vec3 lit = albedo * (ambient + diffuse * light_colour.rgb) + specular * highlight * light_colour.rgb;
+    return lit * depth_light(p);
+}
