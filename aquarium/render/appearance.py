@@ -39,7 +39,7 @@ class Variety:
     fin: tuple[float, float, float, float] = (0.9, 0.88, 0.84, 0.55)
     specular: float = 0.25
     shininess: float = 24.0
-    scale_contrast: float = 0.12
+    scale_contrast: float = 0.08
 
 
 VARIETIES = (
@@ -52,18 +52,18 @@ VARIETIES = (
             patch=(0.84, 0.24, 0.08), patch_cover=0.45, spots=(0.92, 0.90, 0.86),
             spot_cover=0.20, fin=(0.25, 0.23, 0.22, 0.7)),
     Variety("yamabuki ogon", 0.12, back=(0.93, 0.70, 0.18), belly=(0.98, 0.86, 0.45),
-            fin=(0.98, 0.82, 0.40, 0.5), specular=0.7, shininess=40.0, scale_contrast=0.18),
+            fin=(0.98, 0.82, 0.40, 0.5), specular=0.7, shininess=40.0, scale_contrast=0.10),
     Variety("platinum ogon", 0.06, back=(0.86, 0.87, 0.86), belly=(0.95, 0.95, 0.93),
-            fin=(0.92, 0.92, 0.90, 0.45), specular=0.8, shininess=48.0, scale_contrast=0.16),
+            fin=(0.92, 0.92, 0.90, 0.45), specular=0.8, shininess=48.0, scale_contrast=0.09),
     Variety("orenji ogon", 0.07, back=(0.95, 0.43, 0.08), belly=(0.99, 0.66, 0.30),
             fin=(0.99, 0.60, 0.28, 0.55), specular=0.6, shininess=40.0),
     Variety("chagoi", 0.07, back=(0.42, 0.30, 0.18), belly=(0.70, 0.56, 0.38),
-            fin=(0.50, 0.38, 0.26, 0.65), scale_contrast=0.25),
+            fin=(0.50, 0.38, 0.26, 0.65), scale_contrast=0.14),
     Variety("asagi", 0.08, back=(0.34, 0.44, 0.56), belly=(0.90, 0.42, 0.18),
-            fin=(0.88, 0.50, 0.30, 0.6), scale_contrast=0.35),
+            fin=(0.88, 0.50, 0.30, 0.6), scale_contrast=0.18),
     Variety("common carp", 0.18, back=(0.28, 0.27, 0.15), belly=(0.86, 0.76, 0.50),
             patch=(0.62, 0.50, 0.24), patch_cover=0.0, fin=(0.42, 0.30, 0.20, 0.7),
-            specular=0.35, shininess=30.0, scale_contrast=0.30),
+            specular=0.35, shininess=30.0, scale_contrast=0.16),
 )
 
 

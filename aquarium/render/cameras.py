@@ -146,6 +146,23 @@ class OrbitCamera(Camera):
         focal = self.size[1] / 2 / math.tan(self.fov_y / 2)
         return focal / np.maximum(depth, self.near)
 
+    def _ndc(self, points: np.ndarray) -> np.ndarray:
+        """(..., 2) normalised device x, y of world points (..., 3)."""
+        return self.project(points) / np.asarray(self.size) * [2, -2] + [-1, 1]
+
+    def _distance_to_fit(self, points: np.ndarray, fill: float) -> float:
+        """The smallest distance at which ``points`` (M, 3) lie in front of the camera and
+        within ``fill`` of the image half-extents (bisection: the extent falls with distance)."""
+        low, high = 0.05, 50.0
+        for _ in range(50):
+            self.distance = (low + high) / 2
+            depth = -(points @ self.view[2, :3] + self.view[2, 3])
+            if np.all(depth > self.near) and np.abs(self._ndc(points)).max() <= fill:
+                high = self.distance
+            else:
+                low = self.distance
+        return high
+
     @classmethod
     def fit_tank(
         cls,
@@ -155,25 +172,24 @@ class OrbitCamera(Camera):
         pitch: float = math.radians(16.0),
         fill: float = 0.96,
     ) -> OrbitCamera:
-        """The orbit camera at ``yaw``/``pitch`` that shows the whole tank, its corners within
-        ``fill`` of the image half-extents (so the tank nearly fills the frame)."""
+        """The orbit camera at ``yaw``/``pitch`` that shows the whole tank, centred, its corners
+        within ``fill`` of the image half-extents (so the tank nearly fills the frame)."""
         corners = np.array(
             [[x, y, z] for x in (tank.lower[0], tank.upper[0]) for y in (0, tank.height)
              for z in (tank.lower[2], tank.upper[2])]
         )
         camera = cls(size=size, target=tuple(tank.centre), yaw=yaw, pitch=pitch)
-        # Bisection on the distance: the largest NDC coordinate of the corners falls with it.
-        low, high = 0.05, 50.0
-        for _ in range(60):
-            camera.distance = (low + high) / 2
-            pixels = camera.project(corners)
-            ndc = np.abs(pixels / np.asarray(size) * 2 - 1)
-            in_front = np.all(-(corners @ camera.view[2, :3] + camera.view[2, 3]) > camera.near)
-            if in_front and ndc.max() <= fill:
-                high = camera.distance
-            else:
-                low = camera.distance
-        camera.distance = high
+        for _ in range(4):  # fit the distance, then centre the image of the tank; repeat to settle
+            camera.distance = camera._distance_to_fit(corners, fill)
+            centre_ndc = camera._ndc(corners)
+            middle = (centre_ndc.max(axis=0) + centre_ndc.min(axis=0)) / 2
+            # Shift the target in the image plane by the off-centre amount at its depth.
+            half_h = camera.distance * math.tan(camera.fov_y / 2)
+            half_w = half_h * size[0] / size[1]
+            right, up = camera.view[0, :3], camera.view[1, :3]
+            shift = middle[0] * half_w * right + middle[1] * half_h * up
+            camera.target = tuple(np.asarray(camera.target) + shift)
+        camera.distance = camera._distance_to_fit(corners, fill)
         return camera
 
 

@@ -32,8 +32,8 @@ class Lighting:
     light_colour: tuple[float, float, float] = (1.0, 0.96, 0.88)
     ambient_top: tuple[float, float, float] = (0.30, 0.40, 0.43)
     ambient_bottom: tuple[float, float, float] = (0.20, 0.18, 0.14)
-    water_colour: tuple[float, float, float] = (0.07, 0.24, 0.27)
-    extinction_per_m: float = 1.4
+    water_colour: tuple[float, float, float] = (0.08, 0.25, 0.27)
+    extinction_per_m: float = 0.9
     depth_darkening: float = 0.35
     background: tuple[float, float, float] = (0.035, 0.04, 0.045)
 

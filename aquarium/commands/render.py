@@ -1,0 +1,112 @@
+"""``aquarium render``: draw the tank with N swimming fish to a PNG or an MP4.
+
+The fish move with the procedural swimmer (:class:`aquarium.motion.swimmer.Swimmer`); all
+randomness comes from ``--seed``, and llvmpipe is deterministic, so the same arguments give the
+same bytes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+from aquarium.commands import _args
+from aquarium.errors import AquariumError
+from aquarium.fileio import check_writable
+
+CAMERAS = ("perspective", "top", "front")
+PNG_SUFFIXES = (".png",)
+VIDEO_SUFFIXES = (".mp4", ".m4v", ".mov")
+MSAA_SAMPLES = 4  # smooth edges for files; the renderer's speed matters less here
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "render",
+        help="draw the tank with N swimming fish to a PNG or MP4",
+        description=(
+            "Render the tank with N procedurally swimming fish. A .png output takes one frame; "
+            "a .mp4 output takes --frames frames (H.264 where available, else MPEG-4). The same "
+            "arguments give the same file, byte for byte."
+        ),
+    )
+    parser.add_argument("--fish", default="10", metavar="N", help="number of fish, 0 for none "
+                        "(default 10)")
+    parser.add_argument("--frames", default="1", metavar="F", help="frames to render (default 1;"
+                        " more than 1 needs a video output)")
+    parser.add_argument("--size", default="1280x720", metavar="WxH",
+                        help="image size in pixels (default 1280x720)")
+    parser.add_argument("--camera", default="perspective", metavar="|".join(CAMERAS),
+                        help="perspective (whole tank, from the front and above), top (looking "
+                        "down) or front (through the front glass); default perspective")
+    parser.add_argument("--seed", default="0", metavar="S", help="seeds the swimming, the fish's"
+                        " looks and the gravel (default 0)")
+    parser.add_argument("--fish-length", default="0.2", metavar="METRES",
+                        help="body length of the fish, snout to tail base (default 0.2)")
+    parser.add_argument("--fps", default="30", metavar="FPS",
+                        help="frame rate of the swimming and of the video (default 30)")
+    parser.add_argument("--out", required=True, metavar="PATH",
+                        help="output file: .png (one frame) or .mp4")
+    parser.set_defaults(func=run)
+
+
+def _parse(option: str, text: str, parse: Callable[[str], object]):
+    """Apply an ``aquarium.commands._args`` type, turning its complaint into one line."""
+    try:
+        return parse(text)
+    except argparse.ArgumentTypeError as err:
+        raise AquariumError(f"{option}: {err}") from None
+
+
+def _integer(option: str, text: str, low: int, high: int) -> int:
+    value = _parse(option, text, _args.non_negative_int)
+    if not low <= value <= high:
+        raise AquariumError(f"{option}: must be between {low} and {high}, got {value}")
+    return value
+
+
+def _options(args: argparse.Namespace) -> dict:
+    """Validate every argument before any work; each problem is one line naming its option."""
+    out = Path(args.out)
+    suffix = out.suffix.lower()
+    if suffix not in PNG_SUFFIXES + VIDEO_SUFFIXES:
+        raise AquariumError(
+            f"--out {args.out}: unknown file type {out.suffix or '(none)'!r}; use .png for a "
+            f"picture or .mp4 for a video"
+        )
+    options = {
+        "fish": _integer("--fish", args.fish, 0, 4096),
+        "frames": _integer("--frames", args.frames, 1, 100_000),
+        "size": _parse("--size", args.size, _args.size),
+        "seed": _integer("--seed", args.seed, 0, 2**63 - 1),
+        "fish_length": _parse("--fish-length", args.fish_length, _args.positive_float),
+        "fps": _parse("--fps", args.fps, _args.positive_float),
+        "video": suffix in VIDEO_SUFFIXES,
+        "out": out,
+    }
+    if args.camera not in CAMERAS:
+        raise AquariumError(f"--camera: expected one of {', '.join(CAMERAS)}, got {args.camera!r}")
+    options["camera"] = args.camera
+    if not options["video"] and options["frames"] > 1:
+        raise AquariumError(
+            f"--frames {options['frames']}: a .png holds one frame; write a .mp4 for more"
+        )
+    if not 0.01 <= options["fish_length"] <= 0.4:
+        raise AquariumError(
+            f"--fish-length: {options['fish_length']} m does not fit the tank; use 0.01 to 0.4"
+        )
+    if not options["fps"] <= 240:
+        raise AquariumError(f"--fps: at most 240, got {options['fps']}")
+    check_writable(out)
+    return options
+
+
+def run(args: argparse.Namespace) -> int:
+    options = _options(args)
+    # GL and the swimmer are imported here so that `aquarium --help` stays quick.
+    from aquarium.render.render_file import render_to_file
+
+    render_to_file(**options, progress=sys.stderr if options["frames"] > 1 else None)
+    return 0
