@@ -1,0 +1,330 @@
+"""The scheduler: K fish, each chaining segments of the graph's core, stepped one frame at a time.
+
+State is struct-of-arrays over fish: the core segment each fish is in, its frame in it, and the
+placement of that segment (G and heading of its first pose in the world). A segment is placed so
+that its first pose coincides with the previous segment's last pose (paper 4.2.1):
+``G = origin + scale * R_y(heading) @ p`` and ``ry = heading + ry_local``, where ``scale`` is the
+fish's body length over the library's (retargeting). The shared boundary pose is shown once: the
+next segment starts from its second frame.
+
+At a segment end a fish picks its next segment among the graph successors that pass the tank's
+two-step rule (:mod:`aquarium.motion.scheduler_tank`): at random (paper 4.2.2, by rejection
+sampling, which is uniform over the allowed ones), or, while it seeks a control point, by the
+steering planner (:mod:`aquarium.motion.steering`). Only fish at a segment end do selection
+work, all of them together in arrays.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aquarium.errors import AquariumError
+from aquarium.motion.graph import SegmentGraph, build_graph
+from aquarium.motion.library import SegmentLibrary
+from aquarium.motion.scheduler_database import SegmentDatabase, build_database
+from aquarium.motion.scheduler_tank import (
+    box_safe,
+    build_recovery,
+    end_state,
+    heading_sector,
+    orbit_fits,
+    recoverable,
+    rotate_y,
+    sector_bounds,
+    successor_table,
+)
+from aquarium.pose import POSITION, RY, wrap_angle
+from aquarium.tank import DEFAULT_TANK, Tank
+
+# G keeps this many body lengths off the glass, so the head stays in the water too.
+WALL_MARGIN_BODY_LENGTHS = 0.3
+# Random picks per fish before the exhaustive search over all its successors.
+REJECTION_ROUNDS = 4
+START_TRIES = 200
+
+
+class Scheduler:
+    """Segment chaining for ``n_fish`` fish in a tank.
+
+    Parameters
+    ----------
+    source : a SegmentLibrary (its graph is built here) or a prebuilt SegmentGraph.
+    n_fish : K.
+    tank : the tank G must stay inside.
+    body_length : fish body length(s) in metres, scalar or (K,); default the library's.
+    seed : seed of the random walk (``np.random.default_rng(seed)``).
+    start : optional G of the first frame, (3,) for all fish or (K, 3), metres; default seeded
+        positions inside the tank.
+    wall_margin_bl : distance G keeps from the glass, in body lengths.
+
+    Raises AquariumError when the start is outside the tank or no segment fits there.
+    """
+
+    def __init__(
+        self,
+        source: SegmentLibrary | SegmentGraph,
+        n_fish: int,
+        *,
+        tank: Tank = DEFAULT_TANK,
+        body_length: float | np.ndarray | None = None,
+        seed: int = 0,
+        start: np.ndarray | None = None,
+        wall_margin_bl: float = WALL_MARGIN_BODY_LENGTHS,
+    ):
+        self.graph = source if isinstance(source, SegmentGraph) else build_graph(source)
+        self.database: SegmentDatabase = build_database(self.graph)
+        self.bounds = sector_bounds(self.database)
+        self.successors = successor_table(self.database)
+        self.tank = tank
+        self.rng = np.random.default_rng(seed)
+        k = int(n_fish)
+        db = self.database
+        length = db.body_length_m if body_length is None else body_length
+        self.body_length = np.broadcast_to(np.asarray(length, dtype=np.float64), (k,)).copy()
+        self.scale = self.body_length / db.body_length_m
+        margin = (wall_margin_bl * self.body_length)[:, None]
+        self.lower = tank.lower + margin  # (K, 3) the box G must stay in
+        self.upper = tank.upper - margin
+        if np.any(self.lower >= self.upper):
+            raise AquariumError(
+                f"tank {tank.width}x{tank.height}x{tank.depth} m is too small for fish of body "
+                f"length {self.body_length.max():g} m"
+            )
+        # Orbits must fit the tank's inner horizontal box for the largest fish.
+        room = np.min((self.upper - self.lower)[:, [0, 2]], axis=1) / (2 * self.scale)
+        self.recovery = build_recovery(db, max_radius=float(room.min()))
+        self.frame_index = 0
+        self.fallbacks = 0  # selections where no choice passed the two-step rule
+
+        self.segment = np.zeros(k, dtype=np.int64)
+        self.frame = np.zeros(k, dtype=np.int64)
+        self.origin = np.zeros((k, 3))
+        self.heading = np.zeros(k)
+        self.cos, self.sin = np.ones(k), np.zeros(k)
+        self.next_origin = np.zeros((k, 3))  # placement of the segment after this one
+        self.next_heading = np.zeros(k)
+        self.steering = None
+        self.target = np.full(k, -1, dtype=np.int64)
+        self._place_start(start)
+        self._update_pose()
+
+    # ---------------------------------------------------------------------------------------
+    # public state
+
+    @property
+    def n_fish(self) -> int:
+        return len(self.segment)
+
+    @property
+    def poses(self) -> np.ndarray:
+        """(K, 9) world poses of the current frame, radians (ry wrapped into [-pi, pi))."""
+        return self._poses
+
+    @property
+    def segment_ids(self) -> np.ndarray:
+        """(K,) library ids of the segments the fish are in."""
+        return self.database.ids[self.segment]
+
+    @property
+    def labels(self) -> np.ndarray:
+        """(K,) labels of the segments the fish are in."""
+        return self.database.labels[self.segment]
+
+    def set_control_points(
+        self, points: np.ndarray, arrive_radius: float = 0.05, planner: str = "lookahead"
+    ) -> None:
+        """Make every fish seek ``points`` (m, 3) in order (paper 5.1); see ``target``."""
+        from aquarium.motion.steering import Steering  # steering builds on this module
+
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        outside = ~self.tank.contains(points)
+        if outside.any():
+            i = int(np.flatnonzero(outside)[0])
+            raise AquariumError(
+                f"control point {i} ({', '.join(f'{v:g}' for v in points[i])}) is outside the tank"
+            )
+        self.steering = Steering(self, points, arrive_radius, planner)
+        self.target[:] = 0 if len(points) else -1
+        self._check_arrivals()
+
+    # ---------------------------------------------------------------------------------------
+    # stepping
+
+    def advance(self) -> np.ndarray:
+        """Step every fish by one frame; returns the new poses (K, 9)."""
+        db = self.database
+        self.frame += 1
+        ending = np.flatnonzero(self.frame >= db.length[self.segment])
+        if len(ending):
+            self.origin[ending] = self.next_origin[ending]
+            self.heading[ending] = self.next_heading[ending]
+            self.cos[ending] = np.cos(self.heading[ending])
+            self.sin[ending] = np.sin(self.heading[ending])
+            chosen = self._choose(ending, db.end_bin[self.segment[ending]])
+            self._enter(ending, chosen, first_frame=1)
+        self.frame_index += 1
+        self._update_pose()
+        self._check_arrivals()
+        return self._poses
+
+    def allowed(
+        self, fish: np.ndarray, start: np.ndarray, heading: np.ndarray, segment: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The tank rule for (n,) moves of ``fish`` from explicit start states: the segment is
+        safe and ends in a recoverable state (see :mod:`aquarium.motion.scheduler_tank`).
+
+        Returns ok (n,) bool, end G (n, 3) and end heading (n,).
+        """
+        lower, upper, scale = self.lower[fish], self.upper[fish], self.scale[fish]
+        safe = box_safe(self.bounds, lower, upper, start, heading, segment, scale)
+        end, end_heading = end_state(self.database, start, heading, segment, scale)
+        ok = safe.copy()
+        if safe.any():
+            ok[safe] = recoverable(
+                self.database, self.bounds, self.recovery, lower[safe], upper[safe], end[safe],
+                end_heading[safe], self.database.end_bin[segment[safe]], scale[safe],
+            )
+        return ok, end, end_heading
+
+    # ---------------------------------------------------------------------------------------
+    # internals
+
+    def _update_pose(self) -> None:
+        db = self.database
+        local = db.poses[db.offset[self.segment] + self.frame]
+        poses = local.copy()
+        placed = rotate_y(local[:, POSITION], self.cos, self.sin)
+        poses[:, POSITION] = self.origin + self.scale[:, None] * placed
+        poses[:, RY] = wrap_angle(self.heading + local[:, RY])
+        self._poses = poses
+
+    def _check_arrivals(self) -> None:
+        if self.steering is not None:
+            self.steering.check_arrivals(self._poses[:, POSITION])
+
+    def _enter(self, fish: np.ndarray, chosen: np.ndarray, first_frame: int) -> None:
+        self.segment[fish] = chosen
+        self.frame[fish] = first_frame
+        end, end_heading = end_state(
+            self.database, self.origin[fish], self.heading[fish], chosen, self.scale[fish],
+            self.cos[fish], self.sin[fish],
+        )
+        self.next_origin[fish] = end
+        self.next_heading[fish] = end_heading
+
+    def _choose(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
+        """Next core segment (n,) for ``fish`` (n,) at a segment end in ``speed_bin`` (n,)."""
+        chosen = np.full(len(fish), -1, dtype=np.int64)
+        steered = self.target[fish] >= 0
+        if steered.any():
+            chosen[steered] = self.steering.choose(fish[steered], speed_bin[steered])
+        free = np.flatnonzero(~steered)
+        if len(free):
+            chosen[free] = self._choose_random(fish[free], speed_bin[free])
+        return chosen
+
+    def _choose_random(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
+        db = self.database
+        chosen = np.full(len(fish), -1, dtype=np.int64)
+        pending = np.arange(len(fish))
+        counts = db.bin_start[speed_bin + 1] - db.bin_start[speed_bin]
+        for _ in range(REJECTION_ROUNDS):
+            f, b = fish[pending], speed_bin[pending]
+            pick = db.members[db.bin_start[b] + self.rng.integers(0, counts[pending])]
+            ok, _, _ = self.allowed(f, self.origin[f], self.heading[f], pick)
+            chosen[pending[ok]] = pick[ok]
+            pending = pending[~ok]
+            if not len(pending):
+                return chosen
+        options, ok = self.options(fish[pending], speed_bin[pending])
+        chosen[pending] = self.pick_allowed(fish[pending], speed_bin[pending], options, ok)
+        return chosen
+
+    def options(self, fish: np.ndarray, speed_bin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """All successors (n, W) of fish at a segment end (padded -1) and the two-step rule."""
+        options = self.successors[speed_bin]
+        n, width = options.shape
+        rows = np.repeat(fish, width)
+        seg = np.where(options >= 0, options, 0).reshape(-1)
+        ok, _, _ = self.allowed(rows, self.origin[rows], self.heading[rows], seg)
+        return options, ok.reshape(n, width) & (options >= 0)
+
+    def pick_allowed(
+        self, fish: np.ndarray, speed_bin: np.ndarray, options: np.ndarray, ok: np.ndarray
+    ) -> np.ndarray:
+        """A uniform random allowed option per row; rows with none fall back (see below)."""
+        keys = np.where(ok, self.rng.random(ok.shape), -1.0)
+        chosen = options[np.arange(len(options)), keys.argmax(axis=1)]
+        stuck = np.flatnonzero(~ok.any(axis=1))
+        if len(stuck):
+            chosen[stuck] = self._fallback(fish[stuck], speed_bin[stuck], options[stuck])
+        return chosen
+
+    def _fallback(
+        self, fish: np.ndarray, speed_bin: np.ndarray, options: np.ndarray
+    ) -> np.ndarray:
+        """No option passes the rule. A fish that got here by the rule is in a recoverable
+        state: if an orbit fits, circling on it is safe for ever (the provable fallback). Only a
+        state the rule never produces (none fits) takes the option that keeps G deepest inside
+        the tank on this segment; ``fallbacks`` counts those."""
+        orbit = orbit_fits(
+            self.recovery, self.lower[fish], self.upper[fish], self.origin[fish],
+            self.heading[fish], speed_bin, self.scale[fish],
+        )
+        if np.all(orbit >= 0):
+            return orbit
+        self.fallbacks += int(np.sum(orbit < 0))
+        n, width = options.shape
+        rows = np.repeat(fish, width)
+        seg = np.where(options >= 0, options, 0).reshape(-1)
+        b = self.bounds
+        sector = heading_sector(self.heading[rows], b.n_sectors)
+        s = self.scale[rows, None]
+        lo = self.origin[rows] + s * b.lo[seg, sector]
+        hi = self.origin[rows] + s * b.hi[seg, sector]
+        clearance = np.minimum(lo - self.lower[rows], self.upper[rows] - hi).min(axis=1)
+        clearance = np.where(options.reshape(-1) >= 0, clearance, -np.inf).reshape(n, width)
+        deepest = options[np.arange(n), clearance.argmax(axis=1)]
+        return np.where(orbit >= 0, orbit, deepest)
+
+    def _place_start(self, start: np.ndarray | None) -> None:
+        """Seeded start states (G, heading, speed bin) from which an allowed segment exists."""
+        k = self.n_fish
+        fixed = start is not None
+        if fixed:
+            start = np.broadcast_to(np.asarray(start, dtype=np.float64), (k, 3)).copy()
+            inside = np.all((start >= self.lower) & (start <= self.upper), axis=1)
+            if not inside.all():
+                i = int(np.flatnonzero(~inside)[0])
+                raise AquariumError(
+                    f"start {', '.join(f'{v:g}' for v in start[i])} is outside the tank or "
+                    "closer to the glass than the wall margin"
+                )
+        has_start = np.flatnonzero(np.diff(self.database.bin_start) > 0)
+        pending = np.arange(k)
+        for _ in range(START_TRIES):
+            n = len(pending)
+            if fixed:
+                self.origin[pending] = start[pending]
+            else:
+                self.origin[pending] = self.rng.uniform(self.lower[pending], self.upper[pending])
+            self.heading[pending] = self.rng.uniform(-np.pi, np.pi, n)
+            self.cos[pending] = np.cos(self.heading[pending])
+            self.sin[pending] = np.sin(self.heading[pending])
+            speed_bin = has_start[self.rng.integers(0, len(has_start), n)]
+            # A recoverable start always has a choice (an allowed one or its orbit).
+            found = recoverable(
+                self.database, self.bounds, self.recovery, self.lower[pending],
+                self.upper[pending], self.origin[pending], self.heading[pending], speed_bin,
+                self.scale[pending],
+            )
+            if found.any():
+                pick = self._choose_random(pending[found], speed_bin[found])
+                self._enter(pending[found], pick, first_frame=0)
+            pending = pending[~found]
+            if not len(pending):
+                return
+        raise AquariumError(
+            "no segment of the library fits inside the tank from the start position "
+            f"(fish {int(pending[0])}); use a larger tank, smaller fish or another start"
+        )
