@@ -25,6 +25,8 @@ import numpy as np
 
 from aquarium.body.net import BodyNet
 
+CAUDAL_SPLAY = 0.035  # sideways offset of the caudal lobe tips, fraction of L
+
 # Body coordinates (s, y, z) of the points of a fin edge for parameters t (n,) in [0, 1].
 EdgeFunction = Callable[[np.ndarray], np.ndarray]
 
@@ -68,7 +70,9 @@ def carp_fins(net: BodyNet) -> tuple[Fin, ...]:
 
     def caudal_outer(t):
         q = 2 * t - 1  # -1 lower lobe tip, 0 the fork's notch, 1 upper lobe tip
-        return edge(1.13 + 0.11 * np.abs(q) ** 1.3, q * 0.16 * length, 0.0)
+        # The lobes splay a little to either side, as a carp's do, so the fin is not a flat
+        # plate: seen from straight above it still shows (a flat vertical plate would not).
+        return edge(1.13 + 0.11 * np.abs(q) ** 1.3, q * 0.16 * length, q * CAUDAL_SPLAY * length)
 
     def dorsal_base(t):
         s = 0.36 + 0.24 * t
