@@ -231,3 +231,18 @@ def test_levels_fit_the_triangle_budget(model):
         assert mesh.indices.max() < model.n_control and mesh.indices.min() >= 0
         np.testing.assert_allclose(mesh.weights.sum(axis=1), 1.0, atol=1e-6)
         assert set(np.unique(mesh.part)) == {PART_BODY, PART_FIN}
+
+
+def test_ring_centres_ride_on_the_bent_skeleton(model, rng):
+    poses = _random_poses(rng, 5, bend_deg=35)
+    nets = model.control_nets(poses).reshape(5, model.net.n_rings, 8, 3)
+    centres = (nets[:, :, 0] + nets[:, :, 4]) / 2
+    joints = joint_positions(poses, model.shape.length)
+    for k in range(5):
+        a, b = joints[k, :-1], joints[k, 1:]  # the five links
+        for r in np.flatnonzero(~model.net.head_rings):
+            t = np.clip(
+                np.einsum("ld,ld->l", centres[k, r] - a, b - a) / ((b - a) ** 2).sum(1), 0, 1
+            )
+            distance = np.linalg.norm(a + t[:, None] * (b - a) - centres[k, r], axis=1).min()
+            assert distance < 1e-12

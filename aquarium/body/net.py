@@ -35,7 +35,6 @@ from aquarium.body.skeleton import (
     JOINT_STATIONS,
     link_angles,
     link_directions,
-    local_joints,
 )
 from aquarium.pose import POSITION, RY, RZ, body_rotation
 
@@ -143,20 +142,35 @@ class BodyNet:
         ring, j = np.divmod(index, 9)
         return self.point_index(ring, j), r, r_u, r_v
 
+    @cached_property
+    def _centre_map(self) -> tuple[np.ndarray, np.ndarray]:
+        """Ring centres are linear in the link directions: ``centre = C @ tail + c0`` with
+        C (R, 5) in metres (at ``shape.length``) and c0 (R, 3), the snout for head rings."""
+        base = self.shape.length
+        spans = np.diff(JOINT_STATIONS) * base
+        links = self.links
+        coefficients = np.zeros((self.n_rings, len(spans)))
+        constant = np.zeros((self.n_rings, 3))
+        for r, k in enumerate(links):
+            if k == 0:
+                constant[r, 0] = G_STATION * base  # the snout; the head axis starts there
+            coefficients[r, 1:k] = spans[1:k]  # from G along the links ahead of ring r
+            coefficients[r, k] = (self.stations[r] - JOINT_STATIONS[k]) * base
+        return coefficients, constant
+
     def _ring_frames(self, poses: np.ndarray, lengths: np.ndarray | None) -> np.ndarray:
         """Ring frames (K, R, 3, 3) in the fish frame: rows are the ring centre, the scaled left
         half-axis ``a · left`` and the scaled up half-axis ``b · up`` (metres)."""
-        base = self.shape.length
-        joints = local_joints(poses, base)  # (K, 6, 3)
         tail, left = link_directions(link_angles(poses))  # (K, 5, 3) each
-        links = self.links
-        offset = (self.stations - JOINT_STATIONS[links]) * base  # along the ring's link (m)
-        frames = np.zeros((len(poses), self.n_rings, 3, 3))
-        frames[:, :, 0] = joints[:, links, :] + offset[None, :, None] * tail[:, links, :]
-        frames[:, :, 1] = left[:, links, :] * self.half_width[None, :, None]
+        coefficients, constant = self._centre_map
+        pick = np.eye(len(JOINT_STATIONS) - 1)[self.links] * self.half_width[:, None]  # (R, 5)
+        frames = np.empty((len(poses), self.n_rings, 3, 3))
+        frames[:, :, 0] = coefficients @ tail + constant
+        frames[:, :, 1] = pick @ left
+        frames[:, :, 2] = 0.0
         frames[:, :, 2, 1] = self.half_height[None, :]  # up is +y for every link (no roll)
         if lengths is not None:
-            scale = np.asarray(lengths, dtype=np.float64) / base
+            scale = np.asarray(lengths, dtype=np.float64) / self.shape.length
             frames *= np.broadcast_to(scale, poses.shape[:1])[:, None, None, None]
         return frames
 
