@@ -80,7 +80,7 @@ def _speed_at_end(poses: np.ndarray, fps: float) -> tuple[float, float]:
 
 def constructed_library(
     turns_deg: tuple[float, ...] = (20.0, 40.0, 60.0),
-    climbs_deg: tuple[float, ...] = (-8.0, 8.0),
+    climbs_deg: tuple[float, ...] = (-25.0, 25.0),
 ) -> SegmentLibrary:
     """A library with glides, accelerations, left/right turns and depth changes in 3 speed bins.
 

@@ -1,0 +1,45 @@
+"""Steering: both planners reach every control point; lookahead needs fewer frames."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aquarium.motion.graph import build_graph
+from aquarium.motion.scheduler import Scheduler
+from aquarium.motion.steering_sets import CONTROL_SETS, START, frames_to_visit
+from aquarium.motion.synthetic_library import constructed_library
+
+GRAPH = build_graph(constructed_library())
+
+
+def _visit(planner):
+    total, positions = 0, []
+    for i, points in enumerate(CONTROL_SETS):
+        s = Scheduler(GRAPH, 1, seed=10 + i, start=START)
+        n = frames_to_visit(s, points, planner)
+        assert s.target[0] == -1, f"{planner} did not reach every point of set {i}"
+        total += n
+        positions.append(s.poses[0, :3])
+    return total
+
+
+def test_both_planners_reach_every_point_and_lookahead_is_faster():
+    greedy = _visit("greedy")
+    lookahead = _visit("lookahead")
+    assert lookahead <= 0.8 * greedy
+
+
+def test_target_advances_only_within_the_radius():
+    s = Scheduler(GRAPH, 1, seed=2, start=START)
+    points = CONTROL_SETS[2]
+    s.set_control_points(points, 0.05, "lookahead")
+    last = s.target[0]
+    for _ in range(3000):
+        s.advance()
+        if s.target[0] != last:
+            reached = points[last]
+            assert np.linalg.norm(s.poses[0, :3] - reached) <= 0.05
+            last = s.target[0]
+        if last < 0:
+            break
+    assert last == -1
