@@ -1,13 +1,13 @@
-"""Keeping every fish inside the tank: conservative footprints and the two-step rule.
+"""Keeping every fish inside the tank: conservative footprints and recoverable states.
 
 A fish at a segment end is in a state (G, heading, speed bin). A segment is *safe* from that
 state when all its frames, placed there, stay inside the tank shrunk by a wall margin. Safe is
 not enough: a fish can swim safely into a corner from which every next segment would leave the
-tank. So the scheduler takes a segment only when it is safe AND, from where it ends, at least one
-segment is safe again (:func:`safe_successor_exists`). By induction a fish always has a safe
-choice at every segment end as long as some choice passes both tests; the wall margin and the
-footprint padding below leave room for the rare state where none does, where the scheduler
-falls back to a merely safe choice (the fish still never leaves the tank on that segment).
+tank. So the scheduler takes a segment only when it is safe AND it ends in a *recoverable*
+state: one from which an orbit (a self-following turn, repeated, circles a fixed centre for
+ever) fits inside the tank, or from which a few safe steps to slower bins reach such a state
+(:class:`Recovery`). By induction a fish always has a choice: an allowed segment, or, failing
+that, the orbit that fits, which is the provably safe fallback.
 
 The tests are box tests, cheap enough to run for every fish at a segment end each frame. For
 each segment and heading sector (``N_SECTORS`` sectors of the full turn) a box holds every
@@ -138,61 +138,6 @@ def successor_table(database: SegmentDatabase) -> np.ndarray:
     for b, n in enumerate(counts):
         table[b, :n] = database.members[database.bin_start[b] : database.bin_start[b + 1]]
     return table
-
-
-def safe_successor_exists(
-    database: SegmentDatabase,
-    bounds: SectorBounds,
-    successors: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    start: np.ndarray,
-    heading: np.ndarray,
-    speed_bin: np.ndarray,
-    scale: np.ndarray,
-) -> np.ndarray:
-    """Whether from each state (n,) some segment starting in ``speed_bin`` is box-safe.
-
-    ``successors`` is :func:`successor_table`; ``lower``/``upper`` as in :func:`box_safe` but
-    (3,) or (n, 3). Returns (n,) bool.
-    """
-    options = successors[speed_bin]  # (n, W)
-    valid = options >= 0
-    n, width = options.shape
-    sector = heading_sector(heading, bounds.n_sectors)[:, None]
-    seg = np.where(valid, options, 0)
-    s = scale[:, None, None]
-    lo = start[:, None, :] + s * bounds.lo[seg, sector]
-    hi = start[:, None, :] + s * bounds.hi[seg, sector]
-    low = np.broadcast_to(lower, (n, 3))[:, None, :]
-    high = np.broadcast_to(upper, (n, 3))[:, None, :]
-    ok = np.all((lo >= low) & (hi <= high), axis=-1) & valid
-    return ok.any(axis=1)
-
-
-def allowed_moves(
-    database: SegmentDatabase,
-    bounds: SectorBounds,
-    successors: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    start: np.ndarray,
-    heading: np.ndarray,
-    segment: np.ndarray,
-    scale: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The two-step rule for (n,) proposed moves: safe, and a safe segment follows it.
-
-    Arguments as in :func:`box_safe` (``lower``/``upper`` (n, 3)). Returns ``ok`` (n,) bool and
-    the end state: G (n, 3) and heading (n,).
-    """
-    safe = box_safe(bounds, lower, upper, start, heading, segment, scale)
-    end, end_heading = end_state(database, start, heading, segment, scale)
-    again = safe_successor_exists(
-        database, bounds, successors, lower, upper, end, end_heading,
-        database.end_bin[segment], scale,
-    )
-    return safe & again, end, end_heading
 
 
 # --------------------------------------------------------------------------------------------
