@@ -19,3 +19,13 @@ def _strict_numpy():
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(20261212)
+
+
+@pytest.fixture(scope="session")
+def gl_context():
+    """One EGL offscreen GL context for the whole session (renderer tests)."""
+    from aquarium.render.context import create_offscreen_context
+
+    ctx = create_offscreen_context()
+    yield ctx
+    ctx.release()

@@ -82,6 +82,9 @@ class RenderTarget:
 
     def clear(self, colour: tuple[float, float, float]) -> None:
         """Clear colour to ``colour`` (rgb 0..1, opaque), depth to far and IDs to 0."""
+        # Bind first: moderngl's clear rebinds whatever was bound before, which may be a
+        # framebuffer released since (GL_INVALID_OPERATION).
+        self.framebuffer.use()
         self.framebuffer.clear(*colour, 1.0, depth=1.0)
         if self._ids_only is not None:
             self._ids_only.clear(0.0, 0.0, 0.0, 0.0)
@@ -113,6 +116,10 @@ class RenderTarget:
         return np.frombuffer(raw, dtype=np.int32).reshape(self.size[1], self.size[0])[::-1].copy()
 
     def release(self) -> None:
+        if self.ctx.fbo in (self.framebuffer, self._resolved, self._ids_only):
+            # Never leave a released framebuffer bound; a standalone context has no screen
+            # object, so wrap the default framebuffer (0).
+            (self.ctx.screen or self.ctx.detect_framebuffer(0)).use()
         for obj in (self.framebuffer, self._resolved, self._ids_only, self.colour, self.ids):
             if obj is not None:
                 obj.release()
@@ -122,16 +129,22 @@ class RenderTarget:
 
 
 @contextlib.contextmanager
-def colour_only(framebuffer: moderngl.Framebuffer) -> Iterator[None]:
-    """Within the block, draws write attachment 0 only (translucent passes must not
-    overwrite the IDs of what they cover: blending does not apply to integer attachments)."""
-    saved = framebuffer.color_mask
-    if len(saved) > 1 and isinstance(saved[0], tuple):
-        framebuffer.color_mask = (saved[0], *[(False,) * 4] * (len(saved) - 1))
-        framebuffer.use()
+def translucent_writes(framebuffer: moderngl.Framebuffer, *, ids: bool) -> Iterator[None]:
+    """Within the block, draws leave depth alone and write the IDs only if ``ids``.
+
+    For translucent passes: what lies behind must stay visible to later draws (no depth
+    writes), and a sheen over a fish must not erase its ID (blending does not apply to integer
+    attachments). moderngl keeps both masks per framebuffer and applies them when it is bound.
+    """
+    saved_colour, saved_depth = framebuffer.color_mask, framebuffer.depth_mask
+    several = len(saved_colour) > 1 and isinstance(saved_colour[0], tuple)
+    if several and not ids:
+        framebuffer.color_mask = (saved_colour[0], *[(False,) * 4] * (len(saved_colour) - 1))
+    framebuffer.depth_mask = False
+    framebuffer.use()
     try:
         yield
     finally:
-        if len(saved) > 1 and isinstance(saved[0], tuple):
-            framebuffer.color_mask = saved
-            framebuffer.use()
+        framebuffer.color_mask = saved_colour
+        framebuffer.depth_mask = saved_depth
+        framebuffer.use()

@@ -19,6 +19,7 @@ from aquarium.pose import POSITION
 from aquarium.render import attributes as attr
 from aquarium.render.appearance import FishAppearance
 from aquarium.render.cameras import Camera
+from aquarium.render.context import translucent_writes
 from aquarium.render.lod import TARGET_EDGE_PX, bin_by_level, choose_levels, relative_edge_lengths
 from aquarium.render.shaders import create_program
 from aquarium.render.uniforms import FRAME
@@ -210,12 +211,11 @@ class FishPass:
                 level.body_vao.render(moderngl.TRIANGLES, instances=int(count))
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        ctx.depth_mask = False
         self.program["u_fins"] = True
-        for level, count in zip(self.levels, counts, strict=True):
-            if count and level.fin_triangles:
-                level.fins_vao.render(moderngl.TRIANGLES, instances=int(count))
-        ctx.depth_mask = True
+        with translucent_writes(ctx.fbo, ids=True):  # a fin's ID marks the fish it belongs to
+            for level, count in zip(self.levels, counts, strict=True):
+                if count and level.fin_triangles:
+                    level.fins_vao.render(moderngl.TRIANGLES, instances=int(count))
         ctx.disable(moderngl.BLEND)
 
     def release(self) -> None:

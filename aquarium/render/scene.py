@@ -59,6 +59,9 @@ class Scene:
         lighting: Lighting | None = None,
     ):
         self.ctx = ctx
+        # GL's defaults, set explicitly: every mesh here is wound counter-clockwise outside.
+        ctx.front_face = "ccw"
+        ctx.cull_face = "back"
         self.tank = tank
         self.lighting = lighting or Lighting()
         self.frame_block = ctx.buffer(reserve=FRAME.dtype.itemsize, dynamic=True)

@@ -35,10 +35,10 @@ class ShaderError(RuntimeError):
 
 
 def register_generated(name: str, source: str) -> None:
-    """Make ``source`` (GLSL without a ``#version`` line) includable as ``#include "name"``.
+    """Make ``source`` available under ``name``, as if it were a file in ``aquarium/shaders``.
 
-    Used for declarations derived from Python (the std140 uniform blocks) so that the Python
-    and GLSL sides cannot drift apart.
+    Used for declarations derived from Python (the std140 uniform blocks, included without a
+    ``#version`` line) so that the Python and GLSL sides cannot drift apart.
     """
     _generated[name] = source
     _assemble.cache_clear()
@@ -83,7 +83,7 @@ def _body(name: str) -> str:
 
 @lru_cache(maxsize=128)
 def _assemble(name: str, defines: tuple[tuple[str, str], ...]) -> ShaderSource:
-    text = read_shader_file(name)
+    text = _body(name)
     first, _, rest = text.partition("\n")
     if not first.startswith("#version"):
         raise ShaderError(f"{name}: the first line must be a #version directive, got {first!r}")
@@ -92,8 +92,8 @@ def _assemble(name: str, defines: tuple[tuple[str, str], ...]) -> ShaderSource:
     out += [f"#define {key} {value}".rstrip() for key, value in defines]
     out.append("#line 2 0")
 
-    def splice(source: str, index: int, stack: tuple[str, ...]) -> None:
-        for number, line in enumerate(source.split("\n"), start=1):
+    def splice(source: str, index: int, stack: tuple[str, ...], first_line: int) -> None:
+        for number, line in enumerate(source.split("\n"), start=first_line):
             match = _INCLUDE.match(line)
             if not match:
                 out.append(line)
@@ -111,10 +111,10 @@ def _assemble(name: str, defines: tuple[tuple[str, str], ...]) -> ShaderSource:
             files.append(child)
             child_index = len(files) - 1
             out.append(f"#line 1 {child_index}")
-            splice(child_text, child_index, (*stack, child))
+            splice(child_text, child_index, (*stack, child), 1)
             out.append(f"#line {number + 1} {index}")
 
-    splice(rest, 0, (name,))
+    splice(rest, 0, (name,), 2)  # the #version line was line 1
     return ShaderSource(name=name, text="\n".join(out) + "\n", files=tuple(files))
 
 

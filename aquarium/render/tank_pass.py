@@ -11,7 +11,7 @@ import moderngl
 import numpy as np
 
 from aquarium.render import attributes as attr
-from aquarium.render.context import colour_only
+from aquarium.render.context import translucent_writes
 from aquarium.render.shaders import create_program
 from aquarium.render.textures import gravel_texture
 from aquarium.render.uniforms import FRAME
@@ -124,11 +124,9 @@ class TankPass:
         ctx.enable(moderngl.DEPTH_TEST | moderngl.BLEND)
         ctx.disable(moderngl.CULL_FACE)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        ctx.depth_mask = False
         self.program["u_surface"] = SURFACE_WATER
-        with colour_only(ctx.fbo):
+        with translucent_writes(ctx.fbo, ids=False):
             self._vaos[SURFACE_WATER].render(moderngl.TRIANGLES)
-        ctx.depth_mask = True
         ctx.disable(moderngl.BLEND)
         ctx.enable(moderngl.CULL_FACE)
 

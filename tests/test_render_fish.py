@@ -1,0 +1,190 @@
+"""The fish pass against the body model: silhouettes, depth order, the empty tank, LOD."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from aquarium.body import FishModel
+from aquarium.render.appearance import fish_appearance
+from aquarium.render.cameras import OrbitCamera, OrthoCamera
+from aquarium.render.context import RenderTarget
+from aquarium.render.lod import bin_by_level, choose_levels
+from aquarium.render.scene import Scene
+from aquarium.views import OrthoView
+
+
+@pytest.fixture(scope="module")
+def scene(gl_context):
+    scene = Scene(gl_context, model=FishModel())
+    yield scene
+    scene.release()
+
+
+@pytest.fixture
+def ctx(gl_context):
+    assert gl_context.error == "GL_NO_ERROR"
+    yield gl_context
+    assert gl_context.error == "GL_NO_ERROR"
+
+
+def iou(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.logical_and(a, b).sum() / np.logical_or(a, b).sum())
+
+
+def flat_looks(n_fish: int, colours: np.ndarray):
+    """Looks where fish i is one flat colour ``colours[i]`` (rgb 0..1): body, fins, no tint."""
+    looks = fish_appearance(n_fish, seed=0)
+    rows, cols = looks.patterns.shape[1:3]
+    looks.patterns = np.broadcast_to(
+        (np.asarray(colours)[:, None, None, :] * 255).astype(np.uint8), (n_fish, rows, cols, 3)
+    ).copy()
+    looks.layer = np.arange(n_fish, dtype=np.int32)
+    looks.mirror[:] = False
+    looks.tint[:] = 1.0
+    looks.fin[:, :3] = colours
+    looks.fin[:, 3] = 1.0
+    return looks
+
+
+# A bent, pitched, turned fish: the silhouette must follow the deformation, not a rest pose.
+POSE = np.array([0.02, 0.22, -0.01, np.radians(35), np.radians(12), 0.25, -0.2, 0.3, 0.35])
+
+
+@pytest.mark.parametrize("view_name", ["top", "front"])
+@pytest.mark.parametrize("level", [0, 1, 3])
+def test_orthographic_fish_covers_the_cpu_silhouette(ctx, scene, view_name, level):
+    view = OrthoView(view_name, (360, 240), (POSE[0], POSE[2] if view_name == "top" else POSE[1]),
+                     1400.0)
+    camera = OrthoCamera(view)
+    target = RenderTarget(ctx, view.size, ids=True)
+    scene.set_fish_looks(1, seed=3)
+    # Force the level under test: choose by a target edge length that only it satisfies.
+    edges = scene.fish.relative_edges
+    screen = 0.2 * view.pixels_per_metre
+    scene.fish.target_edge_px = edges[level] * screen * (1.0001 if level else 0.5)
+    try:
+        scene.render(target, camera, POSE[None], np.array([0.2]))
+        assert scene.fish.fish_per_level[level] == 1
+        mask = target.read_ids() == 1
+    finally:
+        scene.fish.target_edge_px = 9.0
+        target.release()
+    expected = scene.fish.model.silhouette(POSE, view, length=0.2, fins=True, level=level) > 0
+    assert expected.sum() > 4000  # the fish is big in the image
+    assert iou(mask, expected) >= 0.97
+    if level == 1:  # the default silhouette level the extractor matches against
+        default = scene.fish.model.silhouette(POSE, view, length=0.2) > 0
+        assert iou(mask, default) >= 0.95
+
+
+@pytest.mark.parametrize("upper_first", [True, False])
+def test_the_nearer_fish_wins_where_two_overlap(ctx, scene, upper_first):
+    # Two fish crossing at right angles, one above the other; the top camera sees the upper.
+    upper = np.array([0.0, 0.30, 0.0, 0.0, 0.0, 0, 0, 0, 0])
+    lower = np.array([0.02, 0.12, 0.03, np.radians(90), 0.0, 0, 0, 0, 0])
+    poses = np.stack([upper, lower] if upper_first else [lower, upper])
+    red, blue = np.array([0.9, 0.1, 0.1]), np.array([0.1, 0.1, 0.9])
+    colours = np.stack([red, blue] if upper_first else [blue, red])
+    scene.fish.set_appearance(flat_looks(2, colours))
+    view = OrthoView("top", (320, 320), (0.0, 0.0), 1200.0)
+    target = RenderTarget(ctx, view.size, ids=True)
+    try:
+        scene.render(target, OrthoCamera(view), poses, np.array([0.2, 0.2]))
+        ids, rgb = target.read_ids(), target.read_rgb().astype(int)
+    finally:
+        target.release()
+    upper_id = 1 if upper_first else 2
+    model = scene.fish.model
+    both = (model.silhouette(upper, view, 0.2) > 0) & (model.silhouette(lower, view, 0.2) > 0)
+    core = both & (np.roll(both, 3, 0) & np.roll(both, -3, 0) & np.roll(both, 3, 1)
+                   & np.roll(both, -3, 1))  # away from the edges of the overlap
+    assert core.sum() > 200
+    assert np.mean(ids[core] == upper_id) > 0.99
+    # Lit and seen through water the colours change, but red stays red and blue blue.
+    assert np.all(rgb[core][:, 0] > rgb[core][:, 2])
+    # Where only the lower fish is, it is visible (blue).
+    only_lower = (model.silhouette(lower, view, 0.2) > 0) & ~(model.silhouette(upper, view, 0.2)
+                                                                > 0)
+    assert np.mean(ids[only_lower] == 3 - upper_id) > 0.97
+
+
+def test_perspective_depth_order_follows_distance_not_draw_order(ctx, scene):
+    camera = OrbitCamera.fit_tank((320, 180))
+    # Two fish on the camera's line of sight through the tank centre, the first farther away.
+    eye = camera.position
+    direction = np.asarray(camera.target) - eye
+    direction /= np.linalg.norm(direction)
+    far = eye + direction * (camera.distance + 0.1)
+    near = eye + direction * (camera.distance - 0.1)
+    poses = np.zeros((2, 9))
+    poses[0, :3], poses[1, :3] = far, near
+    scene.fish.set_appearance(flat_looks(2, np.array([[0.1, 0.9, 0.1], [0.9, 0.1, 0.9]])))
+    target = RenderTarget(ctx, camera.size, ids=True)
+    try:
+        scene.render(target, camera, poses, np.array([0.2, 0.2]))
+        ids = target.read_ids()
+    finally:
+        target.release()
+    col, row = np.round(camera.project(near)).astype(int)
+    window = ids[row - 2 : row + 3, col - 2 : col + 3]
+    assert np.all(window == 2)  # the near fish (index 1)
+    assert np.count_nonzero(ids == 1) > 0  # the far fish shows round the near one
+
+
+def test_empty_tank_has_no_fish_pixels(ctx, scene):
+    target = RenderTarget(ctx, (320, 180), ids=True)
+    try:
+        for camera in (OrbitCamera.fit_tank((320, 180)), OrthoCamera.fit_tank("top", (320, 180))):
+            scene.render(target, camera, np.zeros((0, 9)))
+            assert np.count_nonzero(target.read_ids()) == 0
+            rgb = target.read_rgb()
+            assert rgb.std() > 5  # the tank itself was drawn (gravel, walls), not a blank
+    finally:
+        target.release()
+
+
+def test_fish_ids_cover_every_fish_in_view(ctx, scene):
+    rng = np.random.default_rng(7)
+    k = 12
+    poses = np.zeros((k, 9))
+    poses[:, 0] = np.linspace(-0.35, 0.35, k)
+    poses[:, 1] = rng.uniform(0.1, 0.35, k)
+    poses[:, 2] = rng.uniform(-0.1, 0.1, k)
+    poses[:, 3] = np.pi / 2  # all facing -z: thin in x, so they never overlap in the top view
+    scene.set_fish_looks(k, seed=1)
+    camera = OrthoCamera.fit_tank("top", (640, 360))
+    target = RenderTarget(ctx, camera.size, ids=True)
+    try:
+        scene.render(target, camera, poses, np.full(k, 0.1))
+        ids = target.read_ids()
+    finally:
+        target.release()
+    assert set(np.unique(ids)) == set(range(k + 1))
+    # Each fish's pixels sit round its own G in the image.
+    for i in range(k):
+        rows, cols = np.nonzero(ids == i + 1)
+        gcol, grow = camera.project(poses[i, :3])
+        assert abs(np.median(cols) - gcol) < 8
+
+
+def test_lod_picks_coarser_levels_for_smaller_fish():
+    edges = np.array([0.02, 0.05, 0.1, 0.2])
+    lengths_px = np.array([2000.0, 400.0, 150.0, 80.0, 30.0, 5.0])
+    levels = choose_levels(lengths_px, edges, target_px=9.0)
+    # 2000 px: nothing fits -> finest; 400 * 0.02 = 8 fits only level 0; 150: level 1 (7.5);
+    # 80: level 2 (8); 30 and 5: coarsest (6, 1).
+    assert levels.tolist() == [0, 0, 1, 2, 3, 3]
+    order, starts = bin_by_level(np.array([2, -1, 0, 2, 3, 0]), 4)
+    assert order.tolist() == [2, 5, 0, 3, 4]
+    assert starts.tolist() == [0, 2, 2, 4, 5]
+
+
+def test_culling_drops_fish_outside_the_view(ctx, scene):
+    camera = OrthoCamera(OrthoView("top", (200, 200), (0.0, 0.0), 1000.0))
+    poses = np.zeros((3, 9))
+    poses[:, 1] = 0.2
+    poses[1, 0] = 0.5  # 0.4 m beyond the right edge of a 0.2 m wide view
+    poses[2, 0] = 0.15  # the snout (0.057 m ahead of G) pokes into view
+    levels = scene.fish.choose_levels(camera, poses[:, :3], np.full(3, 0.2))
+    assert levels[0] >= 0 and levels[1] == -1 and levels[2] >= 0
