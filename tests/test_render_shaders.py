@@ -62,7 +62,8 @@ def test_missing_file_and_version_and_cycle_are_reported():
 def test_compile_error_names_the_file_and_line(ctx):
     register_generated(
         "test_broken.frag",
-        '#version 330 core\n#include "frame_block.glsl"\nout vec4 c;\nvoid main() { c = vec4(x); }\n',
+        '#version 330 core\n#include "frame_block.glsl"\nout vec4 c;\n'
+        "void main() { c = vec4(x); }\n",
     )
     with pytest.raises(ShaderError) as info:
         create_program(ctx, "line.vert", "test_broken.frag")

@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable
-from pathlib import Path
 
 from aquarium.commands import _args
 from aquarium.errors import AquariumError
@@ -69,7 +68,7 @@ def _integer(option: str, text: str, low: int, high: int) -> int:
 
 def _options(args: argparse.Namespace) -> dict:
     """Validate every argument before any work; each problem is one line naming its option."""
-    out = Path(args.out)
+    out = check_writable(args.out)
     suffix = out.suffix.lower()
     if suffix not in PNG_SUFFIXES + VIDEO_SUFFIXES:
         raise AquariumError(
@@ -99,7 +98,6 @@ def _options(args: argparse.Namespace) -> dict:
         )
     if not options["fps"] <= 240:
         raise AquariumError(f"--fps: at most 240, got {options['fps']}")
-    check_writable(out)
     return options
 
 
