@@ -1,0 +1,91 @@
+"""``aquarium swim``: write a procedurally swum pose sequence as ``poses.csv``.
+
+The fish swim with :class:`aquarium.motion.swimmer.Swimmer` (carp beat-and-glide). One fish
+gives one row per frame; several add a ``fish`` column, rows ordered by frame then fish. The
+same arguments give the same file.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+
+import numpy as np
+
+from aquarium.commands import _args
+from aquarium.errors import AquariumError
+from aquarium.fileio import check_writable
+
+MAX_FRAMES = 1_000_000
+MAX_FISH = 4096
+FPS_RANGE = (10.0, 240.0)  # below 10 fps the fastest tail beats alias (see Swimmer)
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "swim",
+        help="write a procedurally swum pose sequence as poses.csv",
+        description=(
+            "Swim K fish procedurally (carp beat-and-glide: bursts of tail beats, glides with a "
+            "straight body, turns, depth changes, staying clear of the glass) and write their "
+            "poses as poses.csv. The same arguments give the same file."
+        ),
+    )
+    parser.add_argument("--frames", default="300", metavar="N", help="frames (default 300)")
+    parser.add_argument("--fps", default="30", metavar="FPS", help="frame rate (default 30)")
+    parser.add_argument("--seed", default="0", metavar="S", help="random seed (default 0)")
+    parser.add_argument(
+        "--body-length",
+        default="0.2",
+        metavar="METRES",
+        help="body length, snout to tail tip; several fish vary by up to 10%% (default 0.2)",
+    )
+    parser.add_argument(
+        "--tank",
+        default="0.9x0.45x0.45",
+        metavar="WxHxD",
+        help="tank inside size in metres, x by y (up) by z (default 0.9x0.45x0.45)",
+    )
+    parser.add_argument("--fish", default="1", metavar="K", help="number of fish (default 1)")
+    parser.add_argument("--out", required=True, metavar="PATH", help="the poses.csv to write")
+    parser.set_defaults(func=run)
+
+
+def _parse(option: str, text: str, parse: Callable[[str], object]):
+    """Apply an ``aquarium.commands._args`` type, turning its complaint into one line."""
+    try:
+        return parse(text)
+    except argparse.ArgumentTypeError as err:
+        raise AquariumError(f"{option}: {err}") from None
+
+
+def _in_range(option: str, value: float, low: float, high: float) -> float:
+    if not low <= value <= high:
+        raise AquariumError(f"{option}: must be between {low:g} and {high:g}, got {value:g}")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    from aquarium.motion.swimmer import Swimmer
+    from aquarium.pose import write_poses
+    from aquarium.tank import Tank
+
+    out = check_writable(args.out)
+    frames = int(
+        _in_range("--frames", _parse("--frames", args.frames, _args.positive_int), 1, MAX_FRAMES)
+    )
+    fps = _in_range("--fps", _parse("--fps", args.fps, _args.positive_float), *FPS_RANGE)
+    seed = _parse("--seed", args.seed, _args.non_negative_int)
+    length = _parse("--body-length", args.body_length, _args.positive_float)
+    tank = Tank(*_parse("--tank", args.tank, _args.tank))
+    fish = int(_in_range("--fish", _parse("--fish", args.fish, _args.positive_int), 1, MAX_FISH))
+    try:
+        swimmer = Swimmer(fish, tank=tank, body_length=length, fps=fps, seed=seed)
+    except AquariumError as err:
+        raise AquariumError(f"--tank/--body-length: {err}") from None
+
+    poses = swimmer.run(frames)  # (frames, K, 9)
+    frame = np.repeat(np.arange(frames), fish)
+    extra = {"fish": np.tile(np.arange(fish), frames)} if fish > 1 else None
+    write_poses(out, poses.reshape(-1, 9), fps=fps, frame=frame, extra=extra)
+    return 0
