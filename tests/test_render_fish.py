@@ -9,7 +9,7 @@ from aquarium.body import FishModel
 from aquarium.render.appearance import fish_appearance
 from aquarium.render.cameras import OrbitCamera, OrthoCamera
 from aquarium.render.context import RenderTarget
-from aquarium.render.lod import bin_by_level, choose_levels
+from aquarium.render.lod import TARGET_EDGE_PX, bin_by_level, choose_levels
 from aquarium.render.scene import Scene
 from aquarium.views import OrthoView
 
@@ -68,7 +68,7 @@ def test_orthographic_fish_covers_the_cpu_silhouette(ctx, scene, view_name, leve
         assert scene.fish.fish_per_level[level] == 1
         mask = target.read_ids() == 1
     finally:
-        scene.fish.target_edge_px = 9.0
+        scene.fish.target_edge_px = TARGET_EDGE_PX
         target.release()
     expected = scene.fish.model.silhouette(POSE, view, length=0.2, fins=True, level=level) > 0
     assert expected.sum() > 4000  # the fish is big in the image

@@ -31,14 +31,14 @@ def test_every_shader_file_starts_with_version():
 
 
 def test_include_is_spliced_with_line_directives_and_defines_follow_version():
-    source = shader_source("tank.frag", {"EXTRA_FLAG": 1})
+    source = shader_source("fish.frag", {"EXTRA_FLAG": 1})
     lines = source.text.split("\n")
     assert lines[0] == "#version 330 core"
     assert lines[1] == "#define EXTRA_FLAG 1"
     assert "#include" not in source.text
-    assert "float water_path(vec3 p)" in source.text  # from lighting.glsl
+    assert "vec4 water_view(vec3 p)" in source.text  # from lighting.glsl
     assert "uniform Frame" in source.text  # generated from the Python declaration
-    assert source.files == ("tank.frag", "frame_block.glsl", "lighting.glsl")
+    assert source.files == ("fish.frag", "frame_block.glsl", "lighting.glsl")
     # Each splice is announced with "#line 1 <file index>" and followed by a return.
     assert "#line 1 1" in lines and "#line 1 2" in lines
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from aquarium.body import FishMesh
 
-TARGET_EDGE_PX = 9.0
+TARGET_EDGE_PX = 14.0
 
 
 def relative_edge_lengths(

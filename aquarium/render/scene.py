@@ -68,6 +68,9 @@ class Scene:
         self.tank_pass = TankPass(ctx, tank, seed=seed)
         self.fish = FishPass(ctx, model if model is not None else FishModel())
         self.markers = MarkerPass(ctx)
+        # The tank is static: for an unmoved camera its shaded pixels and depth are copied
+        # from the last frame's, which on a software rasteriser saves most of a frame (fill).
+        self._background: tuple[bytes, tuple, moderngl.Framebuffer] | None = None
 
     def set_fish_looks(self, n_fish: int, seed: int = 0) -> FishAppearance:
         """Give ``n_fish`` fish their varieties and patterns (seeded); returns them."""
@@ -103,15 +106,26 @@ class Scene:
     ) -> None:
         """Clear ``target`` and draw the tank with fish ``poses`` (K, 9) radians of
         ``lengths`` (K,) m (None: the model's length) seen by ``camera``."""
-        if isinstance(target, RenderTarget):
-            target.clear(self.lighting.background)
-        else:
-            target.use()
-            target.clear(*self.lighting.background, 1.0, depth=1.0)
-        self.ctx.viewport = (0, 0, *camera.size)
+        framebuffer = target.framebuffer if isinstance(target, RenderTarget) else target
         self.frame_block.write(self.frame_values(camera))
         self.frame_block.bind_to_uniform_block(FRAME.binding)
-        self.tank_pass.draw_opaque()
+        # A blit would also write the integer ID attachment, which GL forbids from a colour
+        # source, so targets with IDs always draw the tank.
+        cacheable = len(framebuffer.color_attachments) == 1
+        if cacheable and self._background_matches(framebuffer, camera):
+            self.ctx.copy_framebuffer(framebuffer, self._background[2])
+            framebuffer.use()
+            self.ctx.viewport = (0, 0, *camera.size)
+        else:
+            if isinstance(target, RenderTarget):
+                target.clear(self.lighting.background)
+            else:
+                target.use()
+                target.clear(*self.lighting.background, 1.0, depth=1.0)
+            self.ctx.viewport = (0, 0, *camera.size)
+            self.tank_pass.draw_opaque()
+            if cacheable:
+                self._store_background(framebuffer, camera)
         if poses is not None and len(poses):
             poses = np.asarray(poses, dtype=np.float64).reshape(-1, 9)
             if lengths is None:
@@ -119,9 +133,46 @@ class Scene:
             self.fish.draw(camera, poses, np.asarray(lengths, dtype=np.float64))
         else:
             self.fish.triangles_drawn = 0
-        self.tank_pass.draw_water_surface()
+
+    def _key(self, framebuffer: moderngl.Framebuffer, camera: Camera) -> tuple[bytes, tuple]:
+        return camera.view_projection.tobytes() + camera.ray_uniform.tobytes(), (
+            framebuffer.size, framebuffer.samples)
+
+    def _background_matches(self, framebuffer: moderngl.Framebuffer, camera: Camera) -> bool:
+        if self._background is None:
+            return False
+        view, shape = self._key(framebuffer, camera)
+        return self._background[0] == view and self._background[1] == shape
+
+    def _store_background(self, framebuffer: moderngl.Framebuffer, camera: Camera) -> None:
+        view, shape = self._key(framebuffer, camera)
+        if self._background is None or self._background[1] != shape:
+            self._release_background()
+            size, samples = shape
+            cache = self.ctx.framebuffer(
+                [self.ctx.renderbuffer(size, 4, samples=samples)],
+                self.ctx.depth_renderbuffer(size, samples=samples),
+            )
+        else:
+            cache = self._background[2]
+        self.ctx.copy_framebuffer(cache, framebuffer)
+        framebuffer.use()
+        self._background = (view, shape, cache)
+
+    def invalidate_background(self) -> None:
+        """Forget the cached tank image (call when the tank or lighting changes)."""
+        self._release_background()
+
+    def _release_background(self) -> None:
+        if self._background is not None:
+            cache = self._background[2]
+            for attachment in (*cache.color_attachments, cache.depth_attachment):
+                attachment.release()
+            cache.release()
+            self._background = None
 
     def release(self) -> None:
+        self._release_background()
         self.tank_pass.release()
         self.fish.release()
         self.markers.release()

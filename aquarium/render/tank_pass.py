@@ -1,4 +1,5 @@
-"""The tank: gravel floor, painted back and side walls, glass edges and the water surface.
+"""The tank: gravel floor, painted back and side walls and glass edges; the water (its tint,
+its depth fog and the sheen of its surface) is computed per vertex by ``lighting.glsl``.
 
 The walls are the box's inner faces, wound counter-clockwise seen from inside the tank, so
 with back-face culling the walls between the camera and the water disappear by themselves
@@ -11,46 +12,59 @@ import moderngl
 import numpy as np
 
 from aquarium.render import attributes as attr
-from aquarium.render.context import translucent_writes
 from aquarium.render.shaders import create_program
 from aquarium.render.textures import gravel_texture
 from aquarium.render.uniforms import FRAME
 from aquarium.tank import Tank
 
-SURFACE_FLOOR, SURFACE_WALL, SURFACE_WATER = 0, 1, 2
+SURFACE_FLOOR, SURFACE_WALL = 0, 1
 GRAVEL_TILE_M = 0.30  # metres of floor covered by one repeat of the gravel texture
 GLASS_EDGE_COLOUR = (0.55, 0.78, 0.76, 1.0)  # glass seen edge-on is green
 RIM_COLOUR = (0.03, 0.03, 0.03, 1.0)
 
 
-def quad(corners: np.ndarray) -> np.ndarray:
-    """Two triangles (6, 3) from four corners (4, 3) given counter-clockwise."""
-    return corners[[0, 1, 2, 0, 2, 3]]
+def grid(origin: np.ndarray, edge_a: np.ndarray, edge_b: np.ndarray, cells: tuple[int, int]):
+    """Triangles (6 * na * nb, 3) of the parallelogram ``origin + s * edge_a + t * edge_b``
+    cut into ``cells`` (na, nb), counter-clockwise seen from the side ``edge_a x edge_b``
+    points to."""
+    na, nb = cells
+    s, t = np.meshgrid(np.linspace(0, 1, na + 1), np.linspace(0, 1, nb + 1), indexing="ij")
+    points = origin + s[..., None] * edge_a + t[..., None] * edge_b  # (na+1, nb+1, 3)
+    a, b = points[:-1, :-1], points[1:, :-1]
+    c, d = points[1:, 1:], points[:-1, 1:]
+    return np.stack([a, b, c, a, c, d], axis=2).reshape(-1, 3)
 
 
-def tank_surfaces(tank: Tank) -> dict[int, np.ndarray]:
+def tank_surfaces(tank: Tank, cells_per_metre: float = 28.0) -> dict[int, np.ndarray]:
     """Triangles of each surface kind: {kind: (T*3, 6) float32 rows of position, normal}.
 
-    Floor and walls face into the tank; the water surface faces up and is drawn from both
-    sides.
+    Floor and walls face into the tank. They are cut into a grid of about
+    ``cells_per_metre`` cells per metre because lighting and water are computed per vertex.
     """
-    (x0, y0, z0), (x1, y1, z1) = tank.lower, tank.upper
+    (x0, y0, z0), (x1, _, z1) = tank.lower, tank.upper
+    w, h, d = tank.size
+    ex, ey, ez = np.eye(3)
+
+    def cells(*lengths):
+        return tuple(max(2, int(np.ceil(n * cells_per_metre))) for n in lengths)
+
     faces = {
-        SURFACE_FLOOR: [([[x0, y0, z1], [x1, y0, z1], [x1, y0, z0], [x0, y0, z0]], [0, 1, 0])],
+        SURFACE_FLOOR: [(np.array([x0, y0, z1]), w * ex, -d * ez, cells(w, d))],
         SURFACE_WALL: [
-            ([[x0, y0, z0], [x1, y0, z0], [x1, y1, z0], [x0, y1, z0]], [0, 0, 1]),  # back
-            ([[x1, y0, z1], [x0, y0, z1], [x0, y1, z1], [x1, y1, z1]], [0, 0, -1]),  # front
-            ([[x0, y0, z1], [x0, y0, z0], [x0, y1, z0], [x0, y1, z1]], [1, 0, 0]),  # left
-            ([[x1, y0, z0], [x1, y0, z1], [x1, y1, z1], [x1, y1, z0]], [-1, 0, 0]),  # right
+            (np.array([x0, y0, z0]), w * ex, h * ey, cells(w, h)),  # back, facing +z
+            (np.array([x1, y0, z1]), -w * ex, h * ey, cells(w, h)),  # front, facing -z
+            (np.array([x0, y0, z1]), -d * ez, h * ey, cells(d, h)),  # left, facing +x
+            (np.array([x1, y0, z0]), d * ez, h * ey, cells(d, h)),  # right, facing -x
         ],
-        SURFACE_WATER: [([[x0, y1, z1], [x1, y1, z1], [x1, y1, z0], [x0, y1, z0]], [0, 1, 0])],
     }
     out = {}
-    for kind, quads in faces.items():
+    for kind, parts in faces.items():
         rows = []
-        for corners, normal in quads:
-            positions = quad(np.asarray(corners, dtype=np.float64))
-            rows.append(np.hstack([positions, np.tile(normal, (6, 1))]))
+        for origin, edge_a, edge_b, n in parts:
+            normal = np.cross(edge_a, edge_b)
+            normal /= np.linalg.norm(normal)
+            positions = grid(origin, edge_a, edge_b, n)
+            rows.append(np.hstack([positions, np.tile(normal, (len(positions), 1))]))
         out[kind] = np.vstack(rows).astype(np.float32)
     return out
 
@@ -69,8 +83,7 @@ def box_edges(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
 class TankPass:
     """GPU resources and draw calls for the tank.
 
-    ``draw_opaque`` draws floor, walls and glass edges; ``draw_water_surface`` the translucent
-    surface, after the fish so that it tints them.
+    ``draw_opaque`` draws floor, walls and glass edges.
     """
 
     def __init__(self, ctx: moderngl.Context, tank: Tank, seed: int = 0):
@@ -116,19 +129,6 @@ class TankPass:
         self.lines["u_through_water"] = False
         self.lines["u_depth_bias"] = 1e-4
         self._edges.render(moderngl.LINES)
-
-    def draw_water_surface(self) -> None:
-        """The translucent water surface, seen from above or below (no culling, no depth
-        writes, alpha blended)."""
-        ctx = self.ctx
-        ctx.enable(moderngl.DEPTH_TEST | moderngl.BLEND)
-        ctx.disable(moderngl.CULL_FACE)
-        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        self.program["u_surface"] = SURFACE_WATER
-        with translucent_writes(ctx.fbo, ids=False):
-            self._vaos[SURFACE_WATER].render(moderngl.TRIANGLES)
-        ctx.disable(moderngl.BLEND)
-        ctx.enable(moderngl.CULL_FACE)
 
     def release(self) -> None:
         for obj in (*self._vaos.values(), self._edges, *self._buffers, self._edge_buffer,

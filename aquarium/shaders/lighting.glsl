@@ -4,8 +4,15 @@
 // depth below the surface, and what the camera sees is mixed towards the water colour with the
 // length of the ray's path through the water (Beer-Lambert), which makes depth readable.
 
-// Length (m) of the camera ray's path inside the tank before it reaches world point p.
-float water_path(vec3 p) {
+// The camera ray to world point p: where it enters the tank (distance along the ray), whether
+// it enters through the water surface, and its length up to p.
+struct WaterRay {
+    float path;       // metres of water between the entry point and p
+    bool via_surface; // the ray comes in through the top (the water surface)
+    float facing;     // |cos| of the angle between the ray and the entry face's normal
+};
+
+WaterRay water_ray(vec3 p) {
     vec3 dir;
     vec3 origin;
     if (camera.w > 0.5) {
@@ -22,13 +29,32 @@ float water_path(vec3 p) {
     vec3 t1 = (tank_upper.xyz - origin) * inv;
     vec3 tmin = min(t0, t1);
     float enter = max(max(tmin.x, tmin.y), max(tmin.z, 0.0));
-    float reach = dot(p - origin, dir);
-    return max(reach - enter, 0.0);
+    WaterRay ray;
+    ray.path = max(dot(p - origin, dir) - enter, 0.0);
+    ray.via_surface = tmin.y >= max(tmin.x, tmin.z) && tmin.y > 0.0;
+    ray.facing = tmin.y >= max(tmin.x, tmin.z) ? abs(dir.y) : max(abs(dir.x), abs(dir.z));
+    return ray;
+}
+
+// What the camera sees of p through the water: rgb is the light the water adds in front of p
+// (scattered water colour and, seen through the surface, a Fresnel sheen of the bright room
+// above), a the fraction of p's own light that gets through (Beer-Lambert along the path).
+// The result is  rgb + a * colour(p).
+vec4 water_view(vec3 p) {
+    WaterRay ray = water_ray(p);
+    float transmitted = exp(-water_colour.a * ray.path);
+    vec3 added = water_colour.rgb * (1.0 - transmitted);
+    if (ray.via_surface) {
+        float fresnel = 0.02 + 0.98 * pow(1.0 - ray.facing, 5.0);
+        added = added * (1.0 - fresnel) + vec3(0.55, 0.68, 0.72) * fresnel;
+        transmitted *= 1.0 - fresnel;
+    }
+    return vec4(added, transmitted);
 }
 
 vec3 through_water(vec3 colour, vec3 p) {
-    float transmitted = exp(-water_colour.a * water_path(p));
-    return mix(water_colour.rgb, colour, transmitted);
+    vec4 water = water_view(p);
+    return water.rgb + water.a * colour;
 }
 
 vec3 towards_camera(vec3 p) {
