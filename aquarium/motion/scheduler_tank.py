@@ -51,8 +51,6 @@ class SectorBounds:
     ----------
     lo, hi : (C, J, 3) float64, box holding every frame's G for any heading in the sector.
     end_lo, end_hi : (C, J, 3) float64, box holding the end G for any heading in the sector.
-    end_shift : (C,) int64, a segment started in sector j ends in sector j + end_shift or the
-        one after it (mod J).
     n_sectors : J.
     """
 
@@ -60,7 +58,6 @@ class SectorBounds:
     hi: np.ndarray
     end_lo: np.ndarray
     end_hi: np.ndarray
-    end_shift: np.ndarray
     n_sectors: int
 
 
@@ -80,8 +77,7 @@ def sector_bounds(database: SegmentDatabase, n_sectors: int = N_SECTORS) -> Sect
 
     lo, hi = box(database.footprint, database.footprint_radius)
     end_lo, end_hi = box(database.end_position[:, None, :], np.zeros(database.n_segments))
-    end_shift = np.floor(database.end_heading / delta).astype(np.int64)
-    return SectorBounds(lo, hi, end_lo, end_hi, end_shift, n_sectors)
+    return SectorBounds(lo, hi, end_lo, end_hi, n_sectors)
 
 
 def box_safe(
