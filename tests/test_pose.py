@@ -69,3 +69,13 @@ def test_heading_and_pitch_conventions():
     nose = np.array([1.0, 0.0, 0.0])
     np.testing.assert_allclose(body_rotation(np.pi / 2, 0.0) @ nose, [0, 0, -1], atol=1e-12)
     np.testing.assert_allclose(body_rotation(0.0, np.pi / 2) @ nose, [0, 1, 0], atol=1e-12)
+
+
+def test_written_file_has_ordinary_permissions(tmp_path):
+    import os
+
+    path = tmp_path / "p.csv"
+    write_poses(path, np.zeros((2, 9)), fps=30)
+    mask = os.umask(0)
+    os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~mask
