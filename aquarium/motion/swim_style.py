@@ -20,20 +20,20 @@ class SwimStyle:
     """Parameters of :class:`aquarium.motion.swimmer.Swimmer`. Angles in degrees, times in s."""
 
     # -- the body wave ------------------------------------------------------------------------
-    fish_frequency_hz: Range = (1.8, 3.0)
+    fish_frequency_hz: Range = (1.4, 2.4)
     """Each fish's cruising tail-beat frequency."""
     burst_frequency_factor: Range = (0.85, 1.25)
     """Per burst, times the fish's frequency (faster bursts accelerate harder)."""
     frequency_limits_hz: Range = (1.2, 4.8)
-    bend_amplitudes_deg: tuple[float, float, float, float] = (3.0, 5.0, 8.0, 12.0)
+    bend_amplitudes_deg: tuple[float, float, float, float] = (3.5, 6.0, 9.5, 14.0)
     """Amplitude of a0..a3 at scale 1: small at the head, largest at the tail (carangiform)."""
     fish_amplitude_scale: Range = (0.9, 1.1)
     burst_amplitude_factor: Range = (0.92, 1.08)
     fish_wavelength: Range = (0.85, 0.95)
     """Body wavelength in body lengths; sets the phase lag between neighbouring joints."""
-    fish_strouhal: Range = (0.25, 0.35)
+    fish_strouhal: Range = (0.28, 0.36)
     """Steady swimming speed is ``f * A / St`` with A the tail tip's peak-to-peak excursion."""
-    recoil_gain: float = 0.5
+    recoil_gain: float = 0.3
     """Head yaw (radians) per body length of lateral tail offset: the head is not a fixed stick."""
 
     # -- beat and glide -----------------------------------------------------------------------
@@ -42,6 +42,9 @@ class SwimStyle:
     ramp_in_beats: float = 0.5
     ramp_out_beats: float = 1.0
     glide_s: Range = (0.35, 1.4)
+    basic_posture_deg: float = 4.0
+    """Paper 4.1.1: a basic posture has every bend within this; glides are basic postures and
+    beats leave them, with no flicker between the two at a burst's start or end."""
     min_glide_frames: int = 5
     """A glide is never shorter than this many frames (clean basic postures to cut at)."""
     glide_end_speed: float = 0.35

@@ -30,6 +30,7 @@ from aquarium.motion.swim_kinematics import (
     head_recoil,
     joint_lag_for_wavelength,
     tail_excursion,
+    wave_bends,
     wave_bends_from_phasors,
     wave_phasors,
 )
@@ -142,6 +143,17 @@ class Swimmer:
         self._bias_weights = np.asarray(s.bias_weights) / np.sum(s.bias_weights)
         self._peak_avoid_rate = 2.0 * math.radians(s.avoid_turn_rate_deg_s[1])
         self._lookahead_min = s.lookahead_lengths * self.lengths
+        # The wave's largest bend at its quietest phase and at its loudest, at amplitude factor
+        # 1 (K,) radians: they set the envelope levels at which the body leaves and enters the
+        # basic posture (both scale with a burst's amplitude factor).
+        sampled = np.abs(
+            wave_bends(
+                np.arange(64)[None, :] / 64, self._amplitudes[:, None, :], self._joint_lag[:, None]
+            )
+        ).max(axis=-1)
+        self._quietest_peak = sampled.min(axis=-1)
+        self._loudest_peak = self._amplitudes.max(axis=-1)
+        self._basic_limit = math.radians(s.basic_posture_deg)
         # Candidate avoidance turns (1, C): every angle at every rate factor, gentlest first.
         factors = np.asarray(s.avoid_rate_factors)
         self._avoid_changes = np.tile(_AVOID_ANGLES, factors.size)[None, :]
@@ -171,6 +183,11 @@ class Swimmer:
         self._envelope = np.zeros(k)
         self._frequency = self._base_frequency.copy()
         self._phasors = wave_phasors(self._amplitudes, self._joint_lag)
+        # Envelope under which the wave is a basic posture at every phase, over which it is one at
+        # none, and whether the body has left the basic posture since the burst began.
+        self._hold_level = np.zeros(k)
+        self._leave_level = np.ones(k)
+        self._left_basic = np.zeros(k, bool)
         self._steady_speed = self._cruise_speed.copy()
         # Glide: time left, frames so far (everyone starts in a glide of random remaining length).
         self._glide_left = _uniform(rng, (0.0, s.glide_s[1]), k)
@@ -222,9 +239,32 @@ class Swimmer:
         self._turning = turning & (u < 1.0)
 
         # The body: travelling wave plus the turning bias (a C towards the turn's side).
-        wave = envelope[:, None] * wave_bends_from_phasors(self._beat, self._phasors)
+        full_wave = wave_bends_from_phasors(self._beat, self._phasors)
         bias = np.clip(s.bias_per_yaw_rate_s * yaw_rate, -s.max_bias, s.max_bias)
-        bends = wave + bias[:, None] * self._bias_weights
+        bias = bias[:, None] * self._bias_weights
+        bends = envelope[:, None] * full_wave + bias
+        # Clean edges between beats and glides: a fading wave that has become a basic posture
+        # is held under the limit from then on, and a starting wave that has left it is kept
+        # out, each by one step of the envelope (a change of a few degrees in the bends).
+        basic = np.abs(bends).max(axis=1) <= self._basic_limit
+        hold = beating & ~driving & basic & (envelope > self._hold_level)
+        leave = driving & ~basic & ~self._left_basic
+        if hold.any() or leave.any():
+            self._left_basic |= leave
+            envelope = np.where(hold, self._hold_level, envelope)
+            envelope = np.where(leave, np.maximum(envelope, self._leave_level), envelope)
+            self._envelope = envelope
+            bends = envelope[:, None] * full_wave + bias
+            basic = np.abs(bends).max(axis=1) <= self._basic_limit
+        # Mid-burst, a turn's bias can cancel the wave at every joint for a frame; such a frame
+        # would read as a glide. Push its largest bend just past the limit (by under 4 degrees).
+        flicker = driving & self._left_basic & basic
+        if flicker.any():
+            rows = np.flatnonzero(flicker)
+            joint = np.abs(bends[rows]).argmax(axis=1)
+            sign = np.where(bends[rows, joint] < 0.0, -1.0, 1.0)
+            bends[rows, joint] = sign * 1.05 * self._basic_limit
+        wave = envelope[:, None] * full_wave
         recoil = head_recoil(wave, s.recoil_gain)
 
         # Speed: thrust from the beating tail against quadratic drag, less in sharp turns.
@@ -287,7 +327,9 @@ class Swimmer:
         glide_done = may_leave_glide & (
             (self._glide_left <= 0.0) | (self._speed < s.glide_end_speed * self._cruise_speed)
         )
-        avoid = danger & ~self._turning & (self._beating | may_leave_glide)
+        # A fading wave already held in the basic posture is not revived: the glide has begun.
+        held = (self._beat >= self._fade_start) & (self._envelope <= self._hold_level)
+        avoid = danger & ~self._turning & ((self._beating & ~held) | may_leave_glide)
         start = glide_done | (avoid & may_leave_glide)
         if start.any():
             self._start_bursts(np.flatnonzero(start))
@@ -314,6 +356,11 @@ class Swimmer:
             self._amplitudes[idx] * factor[:, None], self._joint_lag[idx]
         )
         excursion = self._excursion_at(idx, factor)
+        self._hold_level[idx] = 0.98 * self._basic_limit / (self._loudest_peak[idx] * factor)
+        self._leave_level[idx] = np.minimum(
+            1.05 * self._basic_limit / (self._quietest_peak[idx] * factor), 1.0
+        )
+        self._left_basic[idx] = False
         self._steady_speed[idx] = frequency * excursion * self.lengths[idx] / self._strouhal[idx]
         new_depth = rng.random(m) < s.depth_change_probability
         goals = _uniform(rng, (0.0, 1.0), m)
