@@ -7,11 +7,13 @@ that its first pose coincides with the previous segment's last pose (paper 4.2.1
 fish's body length over the library's (retargeting). The shared boundary pose is shown once: the
 next segment starts from its second frame.
 
-At a segment end a fish picks its next segment among the graph successors that pass the tank's
-two-step rule (:mod:`aquarium.motion.scheduler_tank`): at random (paper 4.2.2, by rejection
-sampling, which is uniform over the allowed ones), or, while it seeks a control point, by the
-steering planner (:mod:`aquarium.motion.steering`). Only fish at a segment end do selection
-work, all of them together in arrays.
+At a segment end a fish picks its next segment among the graph successors that pass the tank
+rule (:mod:`aquarium.motion.scheduler_tank`: safe, and ending in a recoverable state, tested by
+one lookup per candidate in a per (segment, heading sector) table): at random (paper 4.2.2, by
+rejection sampling, which is uniform over the allowed ones), or, while it seeks a control point,
+by the steering planner (:mod:`aquarium.motion.steering`). Only fish at a segment end do
+selection work, all of them together in arrays; the per-frame work for every fish is one row
+gather from the packed poses and its placement, written into preallocated buffers.
 """
 
 from __future__ import annotations
@@ -23,17 +25,17 @@ from aquarium.motion.graph import SegmentGraph, build_graph
 from aquarium.motion.library import SegmentLibrary
 from aquarium.motion.scheduler_database import SegmentDatabase, build_database
 from aquarium.motion.scheduler_tank import (
-    box_safe,
+    build_paths,
     build_recovery,
     end_state,
     heading_sector,
-    orbit_fits,
-    recoverable,
+    move_allowed,
+    recovery_segment,
     rotate_y,
     sector_bounds,
     successor_table,
 )
-from aquarium.pose import POSITION, RY, wrap_angle
+from aquarium.pose import GX, GY, GZ, POSITION, RY
 from aquarium.tank import DEFAULT_TANK, Tank
 
 # G keeps this many body lengths off the glass, so the head stays in the water too.
@@ -73,7 +75,6 @@ class Scheduler:
     ):
         self.graph = source if isinstance(source, SegmentGraph) else build_graph(source)
         self.database: SegmentDatabase = build_database(self.graph)
-        self.bounds = sector_bounds(self.database)
         self.successors = successor_table(self.database)
         self.tank = tank
         self.rng = np.random.default_rng(seed)
@@ -93,8 +94,13 @@ class Scheduler:
         # Orbits must fit the tank's inner horizontal box for the largest fish.
         room = np.min((self.upper - self.lower)[:, [0, 2]], axis=1) / (2 * self.scale)
         self.recovery = build_recovery(db, max_radius=float(room.min()))
+        self.paths = build_paths(db, self.recovery)
+        self.bounds = sector_bounds(db, self.paths)
         self.frame_index = 0
-        self.fallbacks = 0  # selections where no choice passed the two-step rule
+        # Selections where no option passed the table test and a recovery path was taken.
+        self.recoveries = 0
+        # ... and where not even a recovery path fitted (a state the rule never produces).
+        self.fallbacks = 0
 
         self.segment = np.zeros(k, dtype=np.int64)
         self.frame = np.zeros(k, dtype=np.int64)
@@ -103,6 +109,16 @@ class Scheduler:
         self.cos, self.sin = np.ones(k), np.zeros(k)
         self.next_origin = np.zeros((k, 3))  # placement of the segment after this one
         self.next_heading = np.zeros(k)
+        # Packed pose row of each fish's current frame, and the row just past its segment.
+        self._row = np.zeros(k, dtype=np.int64)
+        self._end_row = np.zeros(k, dtype=np.int64)
+        # Two pose buffers used in turn, so the previous frame's array stays valid for one
+        # more advance; scratch rows for the placement.
+        self._pose_buffers = (np.zeros((k, 9)), np.zeros((k, 9)))
+        self._poses = self._pose_buffers[0]
+        self._local_columns = np.ascontiguousarray(db.poses[:, [GX, GY, GZ, RY]].T)  # (4, F)
+        self._local = np.empty((4, k))
+        self._scratch = np.empty((2, k))
         self.steering = None
         self.target = np.full(k, -1, dtype=np.int64)
         self._place_start(start)
@@ -117,7 +133,10 @@ class Scheduler:
 
     @property
     def poses(self) -> np.ndarray:
-        """(K, 9) world poses of the current frame, radians (ry wrapped into [-pi, pi))."""
+        """(K, 9) world poses of the current frame, radians (ry wrapped into [-pi, pi)).
+
+        The array is reused: it is overwritten two ``advance()`` calls later; copy it to keep it.
+        """
         return self._poses
 
     @property
@@ -151,15 +170,17 @@ class Scheduler:
     # stepping
 
     def advance(self) -> np.ndarray:
-        """Step every fish by one frame; returns the new poses (K, 9)."""
+        """Step every fish by one frame; returns the new poses (K, 9) (see ``poses``)."""
         db = self.database
         self.frame += 1
-        ending = np.flatnonzero(self.frame >= db.length[self.segment])
+        self._row += 1
+        ending = np.flatnonzero(self._row >= self._end_row)
         if len(ending):
+            heading = self.next_heading[ending]
             self.origin[ending] = self.next_origin[ending]
-            self.heading[ending] = self.next_heading[ending]
-            self.cos[ending] = np.cos(self.heading[ending])
-            self.sin[ending] = np.sin(self.heading[ending])
+            self.heading[ending] = heading
+            self.cos[ending] = np.cos(heading)
+            self.sin[ending] = np.sin(heading)
             chosen = self._choose(ending, db.end_bin[self.segment[ending]])
             self._enter(ending, chosen, first_frame=1)
         self.frame_index += 1
@@ -170,32 +191,53 @@ class Scheduler:
     def allowed(
         self, fish: np.ndarray, start: np.ndarray, heading: np.ndarray, segment: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The tank rule for (n,) moves of ``fish`` from explicit start states: the segment is
-        safe and ends in a recoverable state (see :mod:`aquarium.motion.scheduler_tank`).
+        """The tank rule for (n,) moves of ``fish`` from explicit start states (G (n, 3) m,
+        heading (n,) rad): the segment is safe and ends in a recoverable state (see
+        :mod:`aquarium.motion.scheduler_tank`).
 
         Returns ok (n,) bool, end G (n, 3) and end heading (n,).
         """
-        lower, upper, scale = self.lower[fish], self.upper[fish], self.scale[fish]
-        safe = box_safe(self.bounds, lower, upper, start, heading, segment, scale)
+        scale = self.scale[fish]
+        ok = self._move_allowed(fish, start, heading_sector(heading), segment)
         end, end_heading = end_state(self.database, start, heading, segment, scale)
-        ok = safe.copy()
-        if safe.any():
-            ok[safe] = recoverable(
-                self.database, self.bounds, self.recovery, lower[safe], upper[safe], end[safe],
-                end_heading[safe], self.database.end_bin[segment[safe]], scale[safe],
-            )
         return ok, end, end_heading
 
     # ---------------------------------------------------------------------------------------
     # internals
 
     def _update_pose(self) -> None:
-        db = self.database
-        local = db.poses[db.offset[self.segment] + self.frame]
-        poses = local.copy()
-        placed = rotate_y(local[:, POSITION], self.cos, self.sin)
-        poses[:, POSITION] = self.origin + self.scale[:, None] * placed
-        poses[:, RY] = wrap_angle(self.heading + local[:, RY])
+        """Place every fish's current local pose: ``G = origin + scale R_y(heading) p`` and
+        ``ry = heading + ry_local``; the other angles are taken as they are."""
+        poses = self._pose_buffers[self.frame_index % 2]
+        # Whole rows are gathered once into the output buffer (they carry rz and the bends);
+        # x, y, z and ry are gathered again from the transposed table, so that the placement
+        # arithmetic runs on contiguous (K,) rows instead of strided columns of the (K, 9)
+        # buffer, and each placed column is written only once.
+        np.take(self.database.poses, self._row, axis=0, out=poses)
+        np.take(self._local_columns, self._row, axis=1, out=self._local)
+        x, y, z, ry = self._local
+        a, b = self._scratch
+        # R_y: x' = cos x + sin z, z' = cos z - sin x; then scale and move to the origin.
+        np.multiply(self.cos, x, out=a)
+        np.multiply(self.sin, z, out=b)
+        a += b
+        a *= self.scale
+        np.add(a, self.origin[:, 0], out=poses[:, GX])
+        np.multiply(self.cos, z, out=a)
+        np.multiply(self.sin, x, out=b)
+        a -= b
+        a *= self.scale
+        np.add(a, self.origin[:, 2], out=poses[:, GZ])
+        np.multiply(y, self.scale, out=a)
+        np.add(a, self.origin[:, 1], out=poses[:, GY])
+        # ry - 2 pi floor((ry + pi) / 2 pi) wraps into [-pi, pi) like wrap_angle, but floor is
+        # several times cheaper than numpy's float remainder.
+        ry += self.heading
+        np.add(ry, np.pi, out=a)
+        a *= 1 / (2 * np.pi)
+        np.floor(a, out=a)
+        a *= 2 * np.pi
+        np.subtract(ry, a, out=poses[:, RY])
         self._poses = poses
 
     def _check_arrivals(self) -> None:
@@ -203,8 +245,13 @@ class Scheduler:
             self.steering.check_arrivals(self._poses[:, POSITION])
 
     def _enter(self, fish: np.ndarray, chosen: np.ndarray, first_frame: int) -> None:
+        """Start segments ``chosen`` (n,) for ``fish`` (n,) at their placement (origin,
+        heading, cos, sin already set), shown from ``first_frame``."""
+        db = self.database
         self.segment[fish] = chosen
         self.frame[fish] = first_frame
+        self._row[fish] = db.offset[chosen] + first_frame
+        self._end_row[fish] = db.offset[chosen] + db.length[chosen]
         end, end_heading = end_state(
             self.database, self.origin[fish], self.heading[fish], chosen, self.scale[fish],
             self.cos[fish], self.sin[fish],
@@ -223,15 +270,26 @@ class Scheduler:
             chosen[free] = self._choose_random(fish[free], speed_bin[free])
         return chosen
 
+    def _move_allowed(
+        self, fish: np.ndarray, start: np.ndarray, sector: np.ndarray, segment: np.ndarray
+    ) -> np.ndarray:
+        """:func:`move_allowed` for (n,) moves of ``fish`` from G ``start`` (n, 3) m with start
+        heading sectors ``sector`` (n,)."""
+        return move_allowed(
+            self.bounds, self.lower[fish], self.upper[fish], start, sector, segment,
+            self.scale[fish],
+        )
+
     def _choose_random(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
         db = self.database
         chosen = np.full(len(fish), -1, dtype=np.int64)
         pending = np.arange(len(fish))
         counts = db.bin_start[speed_bin + 1] - db.bin_start[speed_bin]
+        sector = heading_sector(self.heading[fish])
         for _ in range(REJECTION_ROUNDS):
             f, b = fish[pending], speed_bin[pending]
             pick = db.members[db.bin_start[b] + self.rng.integers(0, counts[pending])]
-            ok, _, _ = self.allowed(f, self.origin[f], self.heading[f], pick)
+            ok = self._move_allowed(f, self.origin[f], sector[pending], pick)
             chosen[pending[ok]] = pick[ok]
             pending = pending[~ok]
             if not len(pending):
@@ -241,12 +299,13 @@ class Scheduler:
         return chosen
 
     def options(self, fish: np.ndarray, speed_bin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """All successors (n, W) of fish at a segment end (padded -1) and the two-step rule."""
+        """All successors (n, W) of fish at a segment end (padded -1) and the tank rule."""
         options = self.successors[speed_bin]
         n, width = options.shape
         rows = np.repeat(fish, width)
         seg = np.where(options >= 0, options, 0).reshape(-1)
-        ok, _, _ = self.allowed(rows, self.origin[rows], self.heading[rows], seg)
+        sector = np.repeat(heading_sector(self.heading[fish]), width)
+        ok = self._move_allowed(rows, self.origin[rows], sector, seg)
         return options, ok.reshape(n, width) & (options >= 0)
 
     def pick_allowed(
@@ -263,29 +322,38 @@ class Scheduler:
     def _fallback(
         self, fish: np.ndarray, speed_bin: np.ndarray, options: np.ndarray
     ) -> np.ndarray:
-        """No option passes the rule. A fish that got here by the rule is in a recoverable
-        state: if an orbit fits, circling on it is safe for ever (the provable fallback). Only a
-        state the rule never produces (none fits) takes the option that keeps G deepest inside
-        the tank on this segment; ``fallbacks`` counts those."""
-        orbit = orbit_fits(
-            self.recovery, self.lower[fish], self.upper[fish], self.origin[fish],
+        """No option passes the table test (it is conservative, so a state recoverable by a
+        narrow margin can get here). A fish that got here by the rule is in a recoverable state:
+        the first segment of a recovery path that fits, checked exactly, is safe and keeps it
+        recoverable (the provable fallback). Only a state the rule never produces (no path
+        fits) takes the option whose footprint keeps G deepest inside the tank on this segment;
+        ``fallbacks`` counts those."""
+        chosen = recovery_segment(
+            self.paths, self.lower[fish], self.upper[fish], self.origin[fish],
             self.heading[fish], speed_bin, self.scale[fish],
         )
-        if np.all(orbit >= 0):
-            return orbit
-        self.fallbacks += int(np.sum(orbit < 0))
+        self.recoveries += len(fish)
+        lost = np.flatnonzero(chosen < 0)
+        if len(lost):
+            self.fallbacks += len(lost)
+            chosen[lost] = self._deepest(fish[lost], options[lost])
+        return chosen
+
+    def _deepest(self, fish: np.ndarray, options: np.ndarray) -> np.ndarray:
+        """The option (n,) among ``options`` (n, W) whose footprint, placed exactly, keeps the
+        most clearance to the allowed box."""
+        db = self.database
         n, width = options.shape
         rows = np.repeat(fish, width)
         seg = np.where(options >= 0, options, 0).reshape(-1)
-        b = self.bounds
-        sector = heading_sector(self.heading[rows], b.n_sectors)
-        s = self.scale[rows, None]
-        lo = self.origin[rows] + s * b.lo[seg, sector]
-        hi = self.origin[rows] + s * b.hi[seg, sector]
-        clearance = np.minimum(lo - self.lower[rows], self.upper[rows] - hi).min(axis=1)
+        placed = rotate_y(db.footprint[seg], self.cos[rows, None], self.sin[rows, None])
+        g = self.origin[rows, None, :] + self.scale[rows, None, None] * placed  # (n W, S, 3)
+        clearance = np.minimum(
+            (g - self.lower[rows, None, :]).min(axis=(1, 2)),
+            (self.upper[rows, None, :] - g).min(axis=(1, 2)),
+        ) - self.scale[rows] * db.footprint_radius[seg]
         clearance = np.where(options.reshape(-1) >= 0, clearance, -np.inf).reshape(n, width)
-        deepest = options[np.arange(n), clearance.argmax(axis=1)]
-        return np.where(orbit >= 0, orbit, deepest)
+        return options[np.arange(n), clearance.argmax(axis=1)]
 
     def _place_start(self, start: np.ndarray | None) -> None:
         """Seeded start states (G, heading, speed bin) from which an allowed segment exists."""
@@ -312,12 +380,11 @@ class Scheduler:
             self.cos[pending] = np.cos(self.heading[pending])
             self.sin[pending] = np.sin(self.heading[pending])
             speed_bin = has_start[self.rng.integers(0, len(has_start), n)]
-            # A recoverable start always has a choice (an allowed one or its orbit).
-            found = recoverable(
-                self.database, self.bounds, self.recovery, self.lower[pending],
-                self.upper[pending], self.origin[pending], self.heading[pending], speed_bin,
-                self.scale[pending],
-            )
+            # A recoverable start always has a choice (an allowed one or a recovery path).
+            found = recovery_segment(
+                self.paths, self.lower[pending], self.upper[pending], self.origin[pending],
+                self.heading[pending], speed_bin, self.scale[pending],
+            ) >= 0
             if found.any():
                 pick = self._choose_random(pending[found], speed_bin[found])
                 self._enter(pending[found], pick, first_frame=0)

@@ -1,20 +1,29 @@
-"""Keeping every fish inside the tank: conservative footprints and recoverable states.
+"""Keeping every fish inside the tank: recovery paths and per-sector move tables.
 
 A fish at a segment end is in a state (G, heading, speed bin). A segment is *safe* from that
 state when all its frames, placed there, stay inside the tank shrunk by a wall margin. Safe is
 not enough: a fish can swim safely into a corner from which every next segment would leave the
 tank. So the scheduler takes a segment only when it is safe AND it ends in a *recoverable*
-state: one from which an orbit (a self-following turn, repeated, circles a fixed centre for
-ever) fits inside the tank, or from which a few safe steps to slower bins reach such a state
-(:class:`Recovery`). By induction a fish always has a choice: an allowed segment, or, failing
-that, the orbit that fits, which is the provably safe fallback.
+state, one from which a *recovery path* fits inside the tank. A recovery path is an orbit (a
+self-following turn, repeated, circles a fixed centre for ever, :class:`Recovery`), or a few
+steps to slower bins followed by an orbit (:class:`RecoveryPaths`).
 
-The tests are box tests, cheap enough to run for every fish at a segment end each frame. For
-each segment and heading sector (``N_SECTORS`` sectors of the full turn) a box holds every
-frame's G for ANY heading in the sector: a local point p placed at heading h within half a
-sector width (delta / 2) of the sector's centre lies within 2 |p_xz| sin(delta / 4) of p placed
-at the centre, which widens the box horizontally; the footprint radius covers the frames between
-footprint samples.
+Why this is a guarantee, by induction: if a state is recoverable through a path that fits, the
+path's first segment is safe from it and the rest of the path fits from where that segment ends
+(for a bare orbit: the same orbit fits again, its centre does not move). So a fish always has a
+choice: a segment the rule allows, or else the first segment of a recovery path that fits
+(:func:`recovery_segment`, checked exactly), which keeps the state recoverable.
+
+The per-frame test is one table lookup per (fish, candidate segment). For each segment, heading
+sector (``N_SECTORS`` sectors of the full turn) and recovery path of the bin it ends in,
+:class:`SectorBounds` holds a box that contains every frame's G of the segment AND every point of
+the recovery path after it, for ANY start heading in the sector. A box that fits inside the tank
+therefore proves both "safe" and "ends recoverable" at once, and implies the exact check (a
+conservative test: it may refuse a move that would fit, never allow one that does not). Why the
+sector box holds: a local point p placed at heading h within half a sector width (delta / 2) of
+the sector's centre lies within 2 |p_xz| sin(delta / 4) of p placed at the centre, which widens
+the box horizontally; each point also carries a pad (the footprint radius that covers the frames
+between footprint samples, or an orbit's radius around its centre).
 """
 
 from __future__ import annotations
@@ -26,7 +35,12 @@ import numpy as np
 from aquarium.motion.scheduler_database import SegmentDatabase
 from aquarium.pose import POSITION, wrap_angle
 
-N_SECTORS = 36
+# 2 degree sectors: the box of a point 0.8 m away (a fast fish's whole recovery path) grows by
+# only 2 * 0.8 * sin(0.5 deg) = 1.4 cm, so the conservative test refuses few moves that fit.
+N_SECTORS = 180
+# Recovery paths kept per speed bin (the union over them decides "recoverable"); more paths allow
+# more moves near the glass, each costs one box per (segment, sector) in the table.
+MAX_PATHS = 8
 
 
 def heading_sector(heading: np.ndarray, n_sectors: int = N_SECTORS) -> np.ndarray:
@@ -41,71 +55,6 @@ def rotate_y(points: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray
     x, y, z = points[..., 0], points[..., 1], points[..., 2]
     rx, rz = cos * x + sin * z, cos * z - sin * x
     return np.stack([rx, np.broadcast_to(y, rx.shape), rz], axis=-1)
-
-
-@dataclass
-class SectorBounds:
-    """Per segment and heading sector, boxes relative to the start G, in library units (m).
-
-    Attributes
-    ----------
-    lo, hi : (C, J, 3) float64, box holding every frame's G for any heading in the sector.
-    end_lo, end_hi : (C, J, 3) float64, box holding the end G for any heading in the sector.
-    n_sectors : J.
-    """
-
-    lo: np.ndarray
-    hi: np.ndarray
-    end_lo: np.ndarray
-    end_hi: np.ndarray
-    n_sectors: int
-
-
-def sector_bounds(database: SegmentDatabase, n_sectors: int = N_SECTORS) -> SectorBounds:
-    """Footprint and end boxes of every core segment for each of ``n_sectors`` heading sectors."""
-    delta = 2 * np.pi / n_sectors
-    centre = -np.pi + (np.arange(n_sectors) + 0.5) * delta  # (J,)
-    cos, sin = np.cos(centre)[None, :, None], np.sin(centre)[None, :, None]
-    horizontal = np.array([1.0, 0.0, 1.0])
-
-    def box(points: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        # points (C, S, 3), radius (C,) -> lo, hi (C, J, 3)
-        placed = rotate_y(points[:, None, :, :], cos, sin)
-        arc = 2 * np.hypot(points[..., 0], points[..., 2]) * np.sin(delta / 4)  # (C, S)
-        pad = arc[:, None, :, None] * horizontal + radius[:, None, None, None]
-        return (placed - pad).min(axis=2), (placed + pad).max(axis=2)
-
-    lo, hi = box(database.footprint, database.footprint_radius)
-    end_lo, end_hi = box(database.end_position[:, None, :], np.zeros(database.n_segments))
-    return SectorBounds(lo, hi, end_lo, end_hi, n_sectors)
-
-
-def box_safe(
-    bounds: SectorBounds,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    start: np.ndarray,
-    heading: np.ndarray,
-    segment: np.ndarray,
-    scale: np.ndarray,
-) -> np.ndarray:
-    """Whether each segment stays inside the box [lower, upper] from its start state.
-
-    Parameters
-    ----------
-    bounds : sector boxes of the database's segments.
-    lower, upper : (3,) or (n, 3) corners of the allowed region for G (the tank shrunk by the
-        wall margin), m.
-    start : (n, 3) G at the segment's first frame (m); heading : (n,) rad.
-    segment : (n,) int64 core positions; scale : (n,) fish body length over the library's.
-
-    Returns (n,) bool.
-    """
-    sector = heading_sector(heading, bounds.n_sectors)
-    s = scale[:, None]
-    lo = start + s * bounds.lo[segment, sector]
-    hi = start + s * bounds.hi[segment, sector]
-    return np.all((lo >= lower) & (hi <= upper), axis=-1)
 
 
 def end_state(
@@ -137,7 +86,7 @@ def successor_table(database: SegmentDatabase) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------------------------
-# recovery: orbits that stay inside the tank for ever
+# recovery: orbits that stay inside the tank for ever, and the paths that lead to them
 
 
 @dataclass
@@ -147,9 +96,7 @@ class Recovery:
     An *orbit* is a segment that may follow itself (begin and end in the same bin), turns by a
     clear angle and ends at the height it started. Repeated, it is a rigid motion with a fixed
     point: every lap is the first one rotated about the same centre, so all its frames for ever
-    lie in a disk of ``radius`` around that centre and in the same height band. A state whose
-    disk and band fit inside the tank can circle for ever, so it is *recoverable*; so is a state
-    from which a chain of ``steps`` segments (each safe) reaches a recoverable state.
+    lie in a disk of ``radius`` around that centre and in the same height band.
 
     Attributes
     ----------
@@ -232,8 +179,85 @@ def build_recovery(database: SegmentDatabase, max_radius: float = np.inf) -> Rec
     return Recovery(orbit, centre, radius, y_lo, y_hi, steps, depth)
 
 
-def orbit_fits(
-    recovery: Recovery,
+@dataclass
+class RecoveryPaths:
+    """Per speed bin, up to P recovery paths, each as the points that must fit inside the box
+    allowed for G when the path starts at a state of that bin.
+
+    A path is a chain of recovery steps (each one bin closer to an orbit) ending with an orbit,
+    or an orbit alone. Its points, in the local frame of the path's start (G at the origin,
+    heading 0, library units), are the footprints of its steps and the orbit's disk: the
+    orbit's centre at its lowest and highest height, padded horizontally by its radius. Paths
+    are closed under taking the tail: the rest of a kept path after its first step is a kept
+    path of the bin that step ends in (the induction in the module docstring needs this).
+
+    Attributes
+    ----------
+    first : (B, P) int64, the first segment of each path (the orbit of a bare orbit), -1 pad.
+    points : (B, P, M, 3) float64, local points (m); padding repeats a point of the path.
+    pad : (B, P, M, 3) float64, half-widths (x, y, z) of the box around each point (m); the
+        horizontal ones are radii, so they survive rotation about y.
+    """
+
+    first: np.ndarray
+    points: np.ndarray
+    pad: np.ndarray
+
+    @property
+    def n_paths(self) -> int:
+        return self.first.shape[1]
+
+
+def build_paths(
+    database: SegmentDatabase, recovery: Recovery, max_paths: int = MAX_PATHS
+) -> RecoveryPaths:
+    """Enumerate each bin's recovery paths (orbits first, then steps in table order), at most
+    ``max_paths`` per bin. Bins with no way to an orbit get none."""
+    db, rec = database, recovery
+    n_bins = len(db.bin_start) - 1
+    memo: dict[int, list[tuple[int, np.ndarray, np.ndarray]]] = {}
+
+    def paths_of(b: int) -> list[tuple[int, np.ndarray, np.ndarray]]:
+        # Steps lead to bins strictly closer to an orbit, so the recursion ends.
+        if b in memo:
+            return memo[b]
+        out = []
+        for side in (0, 1):
+            if rec.orbit[b, side] >= 0:
+                points = np.repeat(rec.centre[b, side][None, :], 2, axis=0)
+                points[:, 1] = rec.y_lo[b, side], rec.y_hi[b, side]
+                r = rec.radius[b, side]
+                out.append((int(rec.orbit[b, side]), points, np.tile([r, 0.0, r], (2, 1))))
+        for s in rec.steps[b]:
+            if s < 0:
+                continue
+            footprint = db.footprint[s]
+            radius = np.full_like(footprint, db.footprint_radius[s])
+            turn = db.end_heading[s]
+            for _, points, pad in paths_of(int(db.end_bin[s])):
+                # The tail starts where step s ends: move its points into s's start frame.
+                moved = db.end_position[s] + rotate_y(points, np.cos(turn), np.sin(turn))
+                out.append((int(s), np.concatenate([footprint, moved]),
+                            np.concatenate([radius, pad])))
+        memo[b] = out[:max_paths]
+        return memo[b]
+
+    per_bin = [paths_of(b) for b in range(n_bins)]
+    width = max(1, max(len(p) for p in per_bin))
+    n_points = max([len(points) for paths in per_bin for _, points, _ in paths] or [1])
+    first = np.full((n_bins, width), -1, dtype=np.int64)
+    points = np.zeros((n_bins, width, n_points, 3))
+    pad = np.zeros((n_bins, width, n_points, 3))
+    for b, paths in enumerate(per_bin):
+        for p, (seg, pts, pd) in enumerate(paths):
+            first[b, p] = seg
+            rows = np.minimum(np.arange(n_points), len(pts) - 1)  # repeat the last point
+            points[b, p], pad[b, p] = pts[rows], pd[rows]
+    return RecoveryPaths(first, points, pad)
+
+
+def recovery_segment(
+    paths: RecoveryPaths,
     lower: np.ndarray,
     upper: np.ndarray,
     start: np.ndarray,
@@ -241,63 +265,122 @@ def orbit_fits(
     speed_bin: np.ndarray,
     scale: np.ndarray,
 ) -> np.ndarray:
-    """Which orbit (n,) int64 of each state's bin circles inside [lower, upper] for ever: the
-    core segment, or -1 where neither the left nor the right one fits."""
-    n = len(start)
-    chosen = np.full(n, -1, dtype=np.int64)
-    low = np.broadcast_to(lower, (n, 3))
-    high = np.broadcast_to(upper, (n, 3))
-    cos, sin = np.cos(heading), np.sin(heading)
-    for side in (0, 1):
-        seg = recovery.orbit[speed_bin, side]
-        s = scale
-        centre = start + s[:, None] * rotate_y(recovery.centre[speed_bin, side], cos, sin)
-        r = s * recovery.radius[speed_bin, side]
-        fits = (
-            (seg >= 0)
-            & (centre[:, 0] - r >= low[:, 0]) & (centre[:, 0] + r <= high[:, 0])
-            & (centre[:, 2] - r >= low[:, 2]) & (centre[:, 2] + r <= high[:, 2])
-            & (start[:, 1] + s * recovery.y_lo[speed_bin, side] >= low[:, 1])
-            & (start[:, 1] + s * recovery.y_hi[speed_bin, side] <= high[:, 1])
-        )
-        chosen = np.where((chosen < 0) & fits, seg, chosen)
-    return chosen
+    """The exact recoverability test, at the states' own headings (no sector widening).
+
+    Parameters
+    ----------
+    lower, upper : (n, 3) corners of the allowed region for G (m).
+    start : (n, 3) G (m); heading : (n,) rad; speed_bin : (n,) int64; scale : (n,) fish body
+        length over the library's.
+
+    Returns (n,) int64: the first segment of the first recovery path of the state's bin that
+    fits inside [lower, upper] (taking it keeps the fish recoverable), -1 where none fits.
+    """
+    cos, sin = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
+    placed = rotate_y(paths.points[speed_bin], cos, sin)  # (n, P, M, 3)
+    pad = paths.pad[speed_bin]
+    s = scale[:, None, None, None]
+    origin = start[:, None, None, :]
+    fits = (
+        (origin + s * (placed - pad) >= lower[:, None, None, :])
+        & (origin + s * (placed + pad) <= upper[:, None, None, :])
+    ).all(axis=(2, 3))
+    first = paths.first[speed_bin]  # (n, P)
+    fits &= first >= 0
+    pick = first[np.arange(len(first)), fits.argmax(axis=1)]
+    return np.where(fits.any(axis=1), pick, -1)
 
 
-def recoverable(
-    database: SegmentDatabase,
+# --------------------------------------------------------------------------------------------
+# the per-frame test: one box per (segment, heading sector, recovery path)
+
+
+@dataclass
+class SectorBounds:
+    """Per segment, start heading sector and recovery path of the bin the segment ends in, a box
+    relative to the start G (library units, m) holding every frame's G of the segment and every
+    point of the recovery path after it, for any start heading in the sector.
+
+    Attributes
+    ----------
+    lo, hi : (C, J, P, 3) float32, rounded outwards from the float64 boxes (so still
+        conservative); a path slot the bin does not fill holds lo = -inf, hi = +inf, which
+        never fits.
+    n_sectors : J.
+    """
+
+    lo: np.ndarray
+    hi: np.ndarray
+    n_sectors: int
+
+
+def _sector_boxes(points: np.ndarray, pad: np.ndarray, n_sectors: int):
+    """Boxes lo, hi (..., J, 3) holding ``points`` (..., M, 3) grown by ``pad`` (..., M, 3),
+    placed at any heading of each of the J sectors."""
+    delta = 2 * np.pi / n_sectors
+    centre = -np.pi + (np.arange(n_sectors) + 0.5) * delta  # (J,)
+    cos, sin = np.cos(centre)[:, None], np.sin(centre)[:, None]
+    placed = rotate_y(points[..., None, :, :], cos, sin)  # (..., J, M, 3)
+    arc = 2 * np.hypot(points[..., 0], points[..., 2]) * np.sin(delta / 4)  # (..., M)
+    grow = pad + arc[..., None] * np.array([1.0, 0.0, 1.0])
+    grow = grow[..., None, :, :]
+    return (placed - grow).min(axis=-2), (placed + grow).max(axis=-2)
+
+
+def sector_bounds(
+    database: SegmentDatabase, paths: RecoveryPaths, n_sectors: int = N_SECTORS
+) -> SectorBounds:
+    """The move table: segment footprint and recovery paths after it, per heading sector."""
+    db = database
+    n_paths = paths.n_paths
+    lo = np.full((db.n_segments, n_sectors, n_paths, 3), -np.inf, dtype=np.float32)
+    hi = np.full((db.n_segments, n_sectors, n_paths, 3), np.inf, dtype=np.float32)
+    for c in range(db.n_segments):  # one segment at a time keeps the temporaries small
+        b = db.end_bin[c]
+        valid = np.flatnonzero(paths.first[b] >= 0)
+        if not len(valid):
+            continue
+        turn = db.end_heading[c]
+        after = db.end_position[c] + rotate_y(paths.points[b, valid], np.cos(turn), np.sin(turn))
+        footprint = np.broadcast_to(db.footprint[c], (len(valid), *db.footprint[c].shape))
+        points = np.concatenate([footprint, after], axis=1)  # (V, S + M, 3)
+        radius = np.full(footprint.shape, db.footprint_radius[c])
+        pad = np.concatenate([radius, paths.pad[b, valid]], axis=1)
+        box_lo, box_hi = _sector_boxes(points, pad, n_sectors)  # (V, J, 3)
+        lo[c][:, valid] = _round_down(box_lo).transpose(1, 0, 2)
+        hi[c][:, valid] = -_round_down(-box_hi).transpose(1, 0, 2)
+    return SectorBounds(lo, hi, n_sectors)
+
+
+def _round_down(values: np.ndarray) -> np.ndarray:
+    """float32 values <= the float64 ``values`` (rounding to nearest may go up)."""
+    low = values.astype(np.float32)
+    return np.where(low > values, np.nextafter(low, np.float32(-np.inf)), low)
+
+
+def move_allowed(
     bounds: SectorBounds,
-    recovery: Recovery,
     lower: np.ndarray,
     upper: np.ndarray,
     start: np.ndarray,
-    heading: np.ndarray,
-    speed_bin: np.ndarray,
+    sector: np.ndarray,
+    segment: np.ndarray,
     scale: np.ndarray,
-    depth: int | None = None,
 ) -> np.ndarray:
-    """(n,) bool: an orbit fits from the state, or after up to ``depth`` safe recovery steps."""
-    depth = recovery.depth if depth is None else depth
-    n = len(start)
-    lower = np.broadcast_to(lower, (n, 3))
-    upper = np.broadcast_to(upper, (n, 3))
-    ok = orbit_fits(recovery, lower, upper, start, heading, speed_bin, scale) >= 0
-    if depth == 0 or ok.all():
-        return ok
-    rest = np.flatnonzero(~ok)
-    options = recovery.steps[speed_bin[rest]]  # (r, W)
-    valid = options >= 0
-    rows = np.repeat(rest, options.shape[1])[valid.reshape(-1)]
-    seg = options[valid]
-    if not len(seg):
-        return ok
-    safe = box_safe(bounds, lower[rows], upper[rows], start[rows], heading[rows], seg, scale[rows])
-    end, end_heading = end_state(database, start[rows], heading[rows], seg, scale[rows])
-    good = safe.copy()
-    if safe.any():
-        good[safe] = recoverable(
-            database, bounds, recovery, lower[rows[safe]], upper[rows[safe]], end[safe],
-            end_heading[safe], database.end_bin[seg[safe]], scale[rows[safe]], depth - 1,
-        )
-    ok[rows[good]] = True
-    return ok
+    """The tank rule for (n,) moves: the segment is safe AND ends recoverable, by table lookup.
+
+    Parameters
+    ----------
+    lower, upper : (n, 3) corners of the allowed region for G (m).
+    start : (n, 3) G at the segment's first frame (m); sector : (n,) int64 start heading
+        sector (:func:`heading_sector`).
+    segment : (n,) int64 core positions; scale : (n,) fish body length over the library's.
+
+    Returns (n,) bool: some recovery path's box (segment included) fits inside [lower, upper].
+    """
+    lo = bounds.lo[segment, sector]  # (n, P, 3)
+    hi = bounds.hi[segment, sector]
+    s = scale[:, None, None]
+    # The box fits when start + s lo >= lower and start + s hi <= upper, per axis.
+    fits = (s * lo >= (lower - start)[:, None, :]) & (s * hi <= (upper - start)[:, None, :])
+    return fits.all(axis=2).any(axis=1)
