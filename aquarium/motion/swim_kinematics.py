@@ -79,9 +79,9 @@ def tail_offset(bends: np.ndarray) -> np.ndarray:
     return np.stack([forward, left], axis=-1)
 
 
-def tail_lateral(bends: np.ndarray) -> np.ndarray:
-    """The left component (...,) of :func:`tail_offset`, in body lengths, for ``bends`` (..., 4)."""
-    return np.sin(bends @ _CUMULATE) @ LINKS_BEHIND_G
+BEND_LEVERS = np.cumsum(LINKS_BEHIND_G[::-1])[::-1]
+"""(4,) body lengths from each bend joint to the tail tip: the tail tip's lateral offset per
+radian of each bend, for small bends."""
 
 
 def head_recoil(bends: np.ndarray, gain: np.ndarray | float) -> np.ndarray:
@@ -89,10 +89,11 @@ def head_recoil(bends: np.ndarray, gain: np.ndarray | float) -> np.ndarray:
 
     A free-swimming body keeps its mean axis on the path: when the tail is out to the left the
     head turns a little to the left too (and the other way round). We make the recoil
-    proportional to the tail tip's lateral offset in the head frame, ``gain`` radians per body
+    proportional to the tail tip's lateral offset in the head frame, linearised for small bends
+    (``bends`` (..., 4) radians dotted with :data:`BEND_LEVERS`), ``gain`` radians per body
     length of offset.
     """
-    return np.asarray(gain) * tail_lateral(bends)
+    return np.asarray(gain) * (bends @ BEND_LEVERS)
 
 
 def tail_tip_in_path_frame(bends: np.ndarray, recoil: np.ndarray) -> np.ndarray:

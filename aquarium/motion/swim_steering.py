@@ -66,7 +66,7 @@ def raised_cosine_heading(fraction: np.ndarray) -> np.ndarray:
     return fraction - np.sin(2.0 * np.pi * fraction) / (2.0 * np.pi)
 
 
-def turn_shape(change: np.ndarray, samples: int = 6) -> np.ndarray:
+def turn_shape(change: np.ndarray, samples: int = 4) -> np.ndarray:
     """Points along turns of unit length, (..., samples) complex, in the turn's start frame.
 
     A point ``f + 1j * l`` is ``f`` forward and ``l`` to the left. A turn by ``change`` (...,)

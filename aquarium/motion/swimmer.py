@@ -31,7 +31,6 @@ from aquarium.motion.swim_kinematics import (
     joint_lag_for_wavelength,
     tail_excursion,
     wave_bends,
-    wave_bends_from_phasors,
     wave_phasors,
 )
 from aquarium.motion.swim_steering import (
@@ -128,19 +127,23 @@ class Swimmer:
         self._strouhal = _uniform(rng, s.fish_strouhal, k)
         self._recoil_gain = np.full(k, s.recoil_gain)
         self._max_pitch = np.radians(_uniform(rng, s.fish_max_pitch_deg, k))
-        # Tail excursion (in L) of each fish over a grid of burst amplitude factors, from the
-        # kinematics once here, so that starting a burst only interpolates: (K, G).
+        # Tail excursion (in L) of each fish as a quadratic in the burst amplitude factor,
+        # fitted to the kinematics at five factors once here, so that a burst's start only
+        # evaluates it: coefficients (3, K), highest power first. (The excursion is smooth and
+        # nearly linear in the factor: the fit is exact to far below a thousandth of L.)
         low, high = s.burst_amplitude_factor
-        self._factor_grid = np.linspace(low, high, 5) if high > low else np.array([low])
-        self._excursion_grid = tail_excursion(
-            (self._amplitudes[:, None, :] * self._factor_grid[:, None]).reshape(-1, 4),
-            np.repeat(self._joint_lag, self._factor_grid.size),
-            np.repeat(self._recoil_gain, self._factor_grid.size),
-        ).reshape(k, self._factor_grid.size)
+        grid = np.linspace(low, high, 5) if high > low else np.array([low])
+        on_grid = tail_excursion(
+            (self._amplitudes[:, None, :] * grid[:, None]).reshape(-1, 4),
+            np.repeat(self._joint_lag, grid.size),
+            np.repeat(self._recoil_gain, grid.size),
+        ).reshape(k, grid.size)
+        vander = np.vander(grid, 3) if grid.size > 1 else np.array([[0.0, 0.0, 1.0]])
+        self._excursion_fit = np.linalg.lstsq(vander, on_grid.T, rcond=None)[0]
         excursion = tail_excursion(self._amplitudes, self._joint_lag, self._recoil_gain)
         self._cruise_speed = self._base_frequency * excursion * self.lengths / self._strouhal
         self._drag_step = s.drag_per_length / self.lengths * self._dt  # quadratic drag * dt, 1/m
-        self._bias_weights = np.asarray(s.bias_weights) / np.sum(s.bias_weights)
+        self._bias_weights = (np.asarray(s.bias_weights) / np.sum(s.bias_weights))[:, None]
         self._peak_avoid_rate = 2.0 * math.radians(s.avoid_turn_rate_deg_s[1])
         self._lookahead_min = s.lookahead_lengths * self.lengths
         # The wave's largest bend at its quietest phase and at its loudest, at amplitude factor
@@ -175,14 +178,19 @@ class Swimmer:
         self._goal_height = self._position[:, 1].copy()
         # Burst: beat phase (cycles since the burst began), phase step per frame, the phase at
         # which the wave starts to fade, its envelope (0 straight .. 1 full), frequency, the
-        # wave's phasors (K, 2, 4) and the squared steady speed that thrust balances drag at.
+        # wave's phasors at factor 1 and for the burst ((4, K) each, joint-major so that per-joint
+        # work is on contiguous rows) and the steady speed at which thrust balances drag.
         self._beating = np.zeros(k, bool)
         self._beat = np.zeros(k)
         self._beat_step = np.zeros(k)
         self._fade_start = np.zeros(k)
         self._envelope = np.zeros(k)
         self._frequency = self._base_frequency.copy()
-        self._phasors = wave_phasors(self._amplitudes, self._joint_lag)
+        phasors = wave_phasors(self._amplitudes, self._joint_lag)  # (K, 2, 4)
+        self._wave_cos = np.ascontiguousarray(phasors[:, 0, :].T)
+        self._wave_sin = np.ascontiguousarray(phasors[:, 1, :].T)
+        self._burst_cos = self._wave_cos.copy()
+        self._burst_sin = self._wave_sin.copy()
         # Envelope under which the wave is a basic posture at every phase, over which it is one at
         # none, and whether the body has left the basic posture since the burst began.
         self._hold_level = np.zeros(k)
@@ -199,7 +207,7 @@ class Swimmer:
         self._turn_start_psi = np.zeros(k)
         self._turn_change = np.zeros(k)
         self._poses = np.zeros((k, 9))
-        self._compose(np.zeros((k, 4)), np.zeros(k))
+        self._compose(np.zeros((4, k)), np.zeros(k))
 
     # -- public ---------------------------------------------------------------------------------
 
@@ -238,15 +246,18 @@ class Swimmer:
         )
         self._turning = turning & (u < 1.0)
 
-        # The body: travelling wave plus the turning bias (a C towards the turn's side).
-        full_wave = wave_bends_from_phasors(self._beat, self._phasors)
-        bias = np.clip(s.bias_per_yaw_rate_s * yaw_rate, -s.max_bias, s.max_bias)
-        bias = bias[:, None] * self._bias_weights
-        bends = envelope[:, None] * full_wave + bias
+        # The body, joint-major (4, K): travelling wave plus the turning bias (a C towards the
+        # turn's side). A_i sin(w - i lag) = sin(w) A_i cos(i lag) - cos(w) A_i sin(i lag).
+        angle = 2.0 * np.pi * self._beat
+        full_wave = np.sin(angle) * self._burst_cos - np.cos(angle) * self._burst_sin
+        bias = self._bias_weights * np.clip(
+            s.bias_per_yaw_rate_s * yaw_rate, -s.max_bias, s.max_bias
+        )
+        bends = envelope * full_wave + bias
         # Clean edges between beats and glides: a fading wave that has become a basic posture
         # is held under the limit from then on, and a starting wave that has left it is kept
         # out, each by one step of the envelope (a change of a few degrees in the bends).
-        basic = np.abs(bends).max(axis=1) <= self._basic_limit
+        basic = np.abs(bends).max(axis=0) <= self._basic_limit
         hold = beating & ~driving & basic & (envelope > self._hold_level)
         leave = driving & ~basic & ~self._left_basic
         if hold.any() or leave.any():
@@ -254,18 +265,17 @@ class Swimmer:
             envelope = np.where(hold, self._hold_level, envelope)
             envelope = np.where(leave, np.maximum(envelope, self._leave_level), envelope)
             self._envelope = envelope
-            bends = envelope[:, None] * full_wave + bias
-            basic = np.abs(bends).max(axis=1) <= self._basic_limit
+            bends = envelope * full_wave + bias
+            basic = np.abs(bends).max(axis=0) <= self._basic_limit
         # Mid-burst, a turn's bias can cancel the wave at every joint for a frame; such a frame
         # would read as a glide. Push its largest bend just past the limit (by under 4 degrees).
         flicker = driving & self._left_basic & basic
         if flicker.any():
-            rows = np.flatnonzero(flicker)
-            joint = np.abs(bends[rows]).argmax(axis=1)
-            sign = np.where(bends[rows, joint] < 0.0, -1.0, 1.0)
-            bends[rows, joint] = sign * 1.05 * self._basic_limit
-        wave = envelope[:, None] * full_wave
-        recoil = head_recoil(wave, s.recoil_gain)
+            fish = np.flatnonzero(flicker)
+            joint = np.abs(bends[:, fish]).argmax(axis=0)
+            sign = np.where(bends[joint, fish] < 0.0, -1.0, 1.0)
+            bends[joint, fish] = sign * 1.05 * self._basic_limit
+        recoil = envelope * head_recoil(full_wave.T, s.recoil_gain)
 
         # Speed: thrust from the beating tail against quadratic drag, less in sharp turns.
         # Semi-implicit step of dU/dt = c (thrust - U^2): exact for a glide, stable at any fps.
@@ -352,9 +362,8 @@ class Swimmer:
         self._frequency[idx] = frequency
         self._beat_step[idx] = frequency * self._dt
         factor = _uniform(rng, s.burst_amplitude_factor, m)
-        self._phasors[idx] = wave_phasors(
-            self._amplitudes[idx] * factor[:, None], self._joint_lag[idx]
-        )
+        self._burst_cos[:, idx] = self._wave_cos[:, idx] * factor
+        self._burst_sin[:, idx] = self._wave_sin[:, idx] * factor
         excursion = self._excursion_at(idx, factor)
         self._hold_level[idx] = 0.98 * self._basic_limit / (self._loudest_peak[idx] * factor)
         self._leave_level[idx] = np.minimum(
@@ -371,17 +380,9 @@ class Swimmer:
 
     def _excursion_at(self, idx: np.ndarray, factor: np.ndarray) -> np.ndarray:
         """Tail excursion (M,) in L of fish ``idx`` (M,) beating at amplitude ``factor`` (M,),
-        interpolated in the grid computed from the kinematics (the excursion is smooth and
-        nearly linear in the factor, so the error is far below a thousandth of L)."""
-        grid = self._factor_grid
-        if grid.size == 1:
-            return self._excursion_grid[idx, 0]
-        where = np.clip((factor - grid[0]) / (grid[1] - grid[0]), 0.0, grid.size - 1.0)
-        left = np.minimum(where.astype(int), grid.size - 2)
-        share = where - left
-        table = self._excursion_grid[idx]
-        rows = np.arange(len(idx))
-        return table[rows, left] * (1.0 - share) + table[rows, left + 1] * share
+        from the quadratic fitted to the kinematics."""
+        high, middle, low = self._excursion_fit[:, idx]
+        return (high * factor + middle) * factor + low
 
     def _end_bursts(self, idx: np.ndarray) -> None:
         s = self.style
@@ -466,12 +467,12 @@ class Swimmer:
     # -- output ---------------------------------------------------------------------------------
 
     def _compose(self, bends: np.ndarray, recoil: np.ndarray) -> None:
-        """Write the present poses: G, the head's heading (path plus recoil), pitch, bends."""
+        """Write the poses: G, heading (path plus ``recoil`` (K,)), pitch, ``bends`` (4, K)."""
         poses = self._poses
         poses[:, GX : GZ + 1] = self._position
         poses[:, RY] = wrap_angle(self._psi + recoil)
         poses[:, RZ] = self._pitch
-        poses[:, A0 : A3 + 1] = bends
+        poses[:, A0 : A3 + 1] = bends.T
 
 
 def _check_tank_fits(tank: Tank, longest: float) -> None:
