@@ -67,17 +67,28 @@ def raised_cosine_heading(fraction: np.ndarray) -> np.ndarray:
 
 
 def turn_shape(change: np.ndarray, samples: int = 4) -> np.ndarray:
-    """Points along turns of unit length, (..., samples) complex, in the turn's start frame.
+    """Points along turns of unit length, (samples, ...) complex, in the turn's start frame.
 
     A point ``f + 1j * l`` is ``f`` forward and ``l`` to the left. A turn by ``change`` (...,)
     radians with a raised-cosine yaw rate, swum at constant speed, is sampled at ``samples``
     points (midpoint rule), its end point last. A turn of length D at heading psi is this shape
     times ``D * exp(1j * psi)`` in the plane ``x - 1j * z`` (left of +x is -z), so the shapes of
-    a fixed set of candidate turns can be computed once.
+    a fixed set of candidate turns can be computed once. Samples come first so that reducing
+    over them is fast.
     """
     fraction = (np.arange(samples) + 0.5) / samples
-    heading = np.asarray(change)[..., None] * raised_cosine_heading(fraction)
-    return np.cumsum(np.exp(1j * heading), axis=-1) / samples
+    heading = np.asarray(change)[None, ...] * raised_cosine_heading(fraction).reshape(
+        (samples,) + (1,) * np.ndim(change)
+    )
+    return np.cumsum(np.exp(1j * heading), axis=0) / samples
+
+
+def _box_clearance(points: np.ndarray, low_x, high_x, low_z, high_z) -> np.ndarray:
+    """Distance of ``points`` (complex ``x - 1j z``) inside a box, negative outside."""
+    x, minus_z = points.real, points.imag
+    return np.minimum(
+        np.minimum(x - low_x, high_x - x), np.minimum(minus_z + high_z, -low_z - minus_z)
+    )
 
 
 def turn_clearance(
@@ -93,16 +104,13 @@ def turn_clearance(
     """How far candidate turns keep G inside a box: (M, C) m, negative where they leave it.
 
     Fish m at ``position`` (M, 3) with heading ``psi`` (M,) swims a turn of ``distance`` (M, C) m
-    whose shape (:func:`turn_shape`) is ``shape`` (M or 1, C, S) and whose heading change is
+    whose shape (:func:`turn_shape`) is ``shape`` (S, M or 1, C) and whose heading change is
     ``change`` (M or 1, C) radians, then goes straight on for ``reach`` (M,) m (checked at its
     end point). Only x and z count, against the box ``lower``/``upper`` (M, 3).
     """
     start = (position[:, 0] - 1j * position[:, 2])[:, None]  # (M, 1) in the plane x - i z
     turn = distance * np.exp(1j * psi)[:, None]  # (M, C): scale and rotation of each shape
-    path = start[..., None] + turn[..., None] * shape  # (M, C, S)
-    end = path[..., -1] + reach[:, None] * np.exp(1j * (psi[:, None] + change))  # (M, C)
-    points = np.concatenate([path, end[..., None]], axis=-1)
-    x, minus_z = points.real, points.imag
-    inside_x = np.minimum(x - lower[:, 0, None, None], upper[:, 0, None, None] - x)
-    inside_z = np.minimum(minus_z + upper[:, 2, None, None], -lower[:, 2, None, None] - minus_z)
-    return np.minimum(inside_x, inside_z).min(axis=-1)
+    path = start + turn * shape  # (S, M, C)
+    end = path[-1] + reach[:, None] * np.exp(1j * (psi[:, None] + change))  # (M, C)
+    box = (lower[:, 0, None], upper[:, 0, None], lower[:, 2, None], upper[:, 2, None])
+    return np.minimum(_box_clearance(path, *box).min(axis=0), _box_clearance(end, *box))

@@ -161,7 +161,7 @@ class Swimmer:
         factors = np.asarray(s.avoid_rate_factors)
         self._avoid_changes = np.tile(_AVOID_ANGLES, factors.size)[None, :]
         self._avoid_factors = np.repeat(factors, _AVOID_ANGLES.size)[None, :]
-        self._avoid_shapes = turn_shape(self._avoid_changes)  # (1, C, S) complex
+        self._avoid_shapes = turn_shape(self._avoid_changes)  # (S, 1, C) complex
 
         # Motion state.
         # Start in the middle of the steering box, heading mostly along the tank's length (x),
@@ -433,7 +433,7 @@ class Swimmer:
         reach: np.ndarray,
     ) -> np.ndarray:
         """How far (M, C) m candidate turns of fish ``idx`` (M,) keep G inside the steering box
-        (negative: they leave it). ``shape`` (M or 1, C, S) complex and ``change`` (M or 1, C) rad
+        (negative: they leave it). ``shape`` (S, M or 1, C) complex and ``change`` (M or 1, C) rad
         describe the turns, ``rate`` (M, 1 or C) rad/s their mean yaw rate; each is followed by
         a straight run of ``reach`` (M,) m. The path is swum at the faster of the present speed
         and the burst's steady speed."""
