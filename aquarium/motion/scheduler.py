@@ -40,8 +40,9 @@ from aquarium.tank import DEFAULT_TANK, Tank
 
 # G keeps this many body lengths off the glass, so the head stays in the water too.
 WALL_MARGIN_BODY_LENGTHS = 0.3
-# Random picks per fish before the exhaustive search over all its successors.
-REJECTION_ROUNDS = 4
+# Random picks per fish before the exhaustive search over all its successors (a pick is
+# allowed about one time in three in the benchmark's crowded tank, so 6 leave ~1 fish in 10).
+REJECTION_DRAWS = 6
 START_TRIES = 200
 
 
@@ -281,21 +282,27 @@ class Scheduler:
         )
 
     def _choose_random(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
+        """A uniform random allowed successor (n,) for each of ``fish`` (n,) in ``speed_bin``.
+
+        Rejection sampling with all rounds in one batch: ``REJECTION_DRAWS`` uniform picks per
+        fish are tested together and the first allowed one is taken, which is uniform over the
+        allowed successors (as round-by-round rejection is) at the cost of one table test
+        instead of one per round. Fish whose picks all fail go through all their successors.
+        """
         db = self.database
-        chosen = np.full(len(fish), -1, dtype=np.int64)
-        pending = np.arange(len(fish))
-        counts = db.bin_start[speed_bin + 1] - db.bin_start[speed_bin]
-        sector = heading_sector(self.heading[fish])
-        for _ in range(REJECTION_ROUNDS):
-            f, b = fish[pending], speed_bin[pending]
-            pick = db.members[db.bin_start[b] + self.rng.integers(0, counts[pending])]
-            ok = self._move_allowed(f, self.origin[f], sector[pending], pick)
-            chosen[pending[ok]] = pick[ok]
-            pending = pending[~ok]
-            if not len(pending):
-                return chosen
-        options, ok = self.options(fish[pending], speed_bin[pending])
-        chosen[pending] = self.pick_allowed(fish[pending], speed_bin[pending], options, ok)
+        n = len(fish)
+        first_member = db.bin_start[speed_bin][:, None]
+        counts = db.bin_start[speed_bin + 1][:, None] - first_member
+        picks = db.members[first_member + self.rng.integers(0, counts, (n, REJECTION_DRAWS))]
+        rows = np.repeat(fish, REJECTION_DRAWS)
+        sector = np.repeat(heading_sector(self.heading[fish]), REJECTION_DRAWS)
+        ok = self._move_allowed(rows, self.origin[rows], sector, picks.reshape(-1))
+        ok = ok.reshape(n, REJECTION_DRAWS)
+        chosen = picks[np.arange(n), ok.argmax(axis=1)]
+        rest = np.flatnonzero(~ok.any(axis=1))
+        if len(rest):
+            options, allowed = self.options(fish[rest], speed_bin[rest])
+            chosen[rest] = self.pick_allowed(fish[rest], speed_bin[rest], options, allowed)
         return chosen
 
     def options(self, fish: np.ndarray, speed_bin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -303,14 +303,17 @@ class SectorBounds:
 
     Attributes
     ----------
-    lo, hi : (C, J, P, 3) float32, rounded outwards from the float64 boxes (so still
-        conservative); a path slot the bin does not fill holds lo = -inf, hi = +inf, which
-        never fits.
+    table : (6, P, C * J) float32; column ``c * J + j`` holds segment c in sector j, rows 0-2
+        the box's lower corner (x, y, z) and rows 3-5 its upper corner negated, so that a box
+        fits when ``scale * table >= room`` in all six rows (see :func:`move_allowed`). Laid
+        out so that a lookup gathers long contiguous rows and the test reduces over the leading
+        axes, which numpy does far faster than over a short last axis. Values are rounded
+        outwards from float64 (so still conservative); a path slot the bin does not fill holds
+        -inf, which never fits.
     n_sectors : J.
     """
 
-    lo: np.ndarray
-    hi: np.ndarray
+    table: np.ndarray
     n_sectors: int
 
 
@@ -332,9 +335,8 @@ def sector_bounds(
 ) -> SectorBounds:
     """The move table: segment footprint and recovery paths after it, per heading sector."""
     db = database
-    n_paths = paths.n_paths
-    lo = np.full((db.n_segments, n_sectors, n_paths, 3), -np.inf, dtype=np.float32)
-    hi = np.full((db.n_segments, n_sectors, n_paths, 3), np.inf, dtype=np.float32)
+    # (C, J, P, 6) while building: lower corner, then the negated upper corner.
+    boxes = np.full((db.n_segments, n_sectors, paths.n_paths, 6), -np.inf, dtype=np.float32)
     for c in range(db.n_segments):  # one segment at a time keeps the temporaries small
         b = db.end_bin[c]
         valid = np.flatnonzero(paths.first[b] >= 0)
@@ -346,10 +348,11 @@ def sector_bounds(
         points = np.concatenate([footprint, after], axis=1)  # (V, S + M, 3)
         radius = np.full(footprint.shape, db.footprint_radius[c])
         pad = np.concatenate([radius, paths.pad[b, valid]], axis=1)
-        box_lo, box_hi = _sector_boxes(points, pad, n_sectors)  # (V, J, 3)
-        lo[c][:, valid] = _round_down(box_lo).transpose(1, 0, 2)
-        hi[c][:, valid] = -_round_down(-box_hi).transpose(1, 0, 2)
-    return SectorBounds(lo, hi, n_sectors)
+        lo, hi = _sector_boxes(points, pad, n_sectors)  # (V, J, 3)
+        corners = np.concatenate([lo, -hi], axis=-1).transpose(1, 0, 2)  # (J, V, 6)
+        boxes[c][:, valid] = _round_down(corners)
+    table = boxes.reshape(-1, paths.n_paths, 6).transpose(2, 1, 0)
+    return SectorBounds(np.ascontiguousarray(table), n_sectors)
 
 
 def _round_down(values: np.ndarray) -> np.ndarray:
@@ -378,9 +381,9 @@ def move_allowed(
 
     Returns (n,) bool: some recovery path's box (segment included) fits inside [lower, upper].
     """
-    lo = bounds.lo[segment, sector]  # (n, P, 3)
-    hi = bounds.hi[segment, sector]
-    s = scale[:, None, None]
-    # The box fits when start + s lo >= lower and start + s hi <= upper, per axis.
-    fits = (s * lo >= (lower - start)[:, None, :]) & (s * hi <= (upper - start)[:, None, :])
-    return fits.all(axis=2).any(axis=1)
+    boxes = np.take(bounds.table, segment * bounds.n_sectors + sector, axis=2)  # (6, P, n)
+    # A box fits when start + s lo >= lower and start + s hi <= upper, i.e. when
+    # s lo >= lower - start and s (-hi) >= start - upper.
+    room = np.concatenate([lower - start, start - upper], axis=1).T[:, None, :]  # (6, 1, n)
+    fits = np.multiply(boxes, scale, dtype=np.float64) >= room
+    return np.logical_and.reduce(fits, axis=0).any(axis=0)
