@@ -8,8 +8,9 @@ for the video extractor, so it follows what filmed carp do rather than a sine wa
   ``U = f * A / St``, where ``A`` is the tail tip's peak-to-peak excursion computed from the bend
   kinematics (:mod:`aquarium.motion.swim_kinematics`), so steady swimming keeps its Strouhal
   number. The head yaws a little against the tail (recoil).
-- Glides: the wave fades out to a straight body (the basic posture of paper 4.1.1: every bend
-  exactly zero) and the speed decays under drag, for at least a few frames.
+- Glides: the wave fades out into the basic posture of paper 4.1.1 (every bend within 4 degrees,
+  then exactly zero, with no flicker in and out at the edges) and the speed decays under drag,
+  for at least a few frames.
 - Turns: the heading follows a raised-cosine yaw rate while the bends carry a bias to the turn's
   side, proportional to the yaw rate (a fish turning left bends into a C to its left).
 - Depth: a goal height reached by pitching, which levels off at the goal.
@@ -111,9 +112,8 @@ class Swimmer:
         self.lengths = body_length * rng.uniform(1.0 - variation, 1.0 + variation, k)
         _check_tank_fits(tank, body_length * (1.0 + variation))
         self.margins = s.margin_lengths * self.lengths
-        # G must stay in the hard box; steering aims to keep it in the smaller soft box.
-        self._hard_lower = tank.lower + self.margins[:, None]
-        self._hard_upper = tank.upper - self.margins[:, None]
+        # G must keep its margin from the glass; steering aims to keep it in a box a buffer
+        # smaller still (K, 3), so that a turn that has to cut a corner still has room.
         steer = (s.margin_lengths + s.buffer_lengths) * self.lengths[:, None]
         self._soft_lower = tank.lower + steer
         self._soft_upper = tank.upper - steer
