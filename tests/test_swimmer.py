@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 from aquarium.errors import AquariumError
+from aquarium.motion.swim_kinematics import head_recoil, tail_excursion, wave_bends
+from aquarium.motion.swim_steering import turn_clearance, turn_shape
 from aquarium.motion.swim_style import CARP
 from aquarium.motion.swimmer import Swimmer
 from aquarium.pose import body_rotation, wrap_angle
@@ -326,3 +328,43 @@ def test_step_run_and_lengths_follow_the_api():
 def test_heading_stays_wrapped(carp):
     _, poses = carp
     assert np.all((poses[:, :, 3] >= -np.pi) & (poses[:, :, 3] < np.pi))
+
+
+# -- the helpers the swimmer plans with ---------------------------------------------------------
+
+
+def test_tail_excursion_matches_the_skeleton_swept_through_one_beat():
+    amplitudes = np.radians([[3.0, 6.0, 9.0, 14.0], [2.0, 4.0, 8.0, 16.0]])
+    lag = np.array([1.0, 0.8])
+    gain = np.array([0.3, 0.0])
+    predicted = tail_excursion(amplitudes, lag, gain, samples=256)
+    phase = np.arange(256) / 256
+    for k in range(2):
+        bends = amplitudes[k] * np.sin(2 * np.pi * phase[:, None] - lag[k] * np.arange(4))
+        np.testing.assert_allclose(wave_bends(phase, amplitudes[k], lag[k]), bends, atol=1e-12)
+        poses = np.zeros((256, 9))
+        poses[:, 3] = head_recoil(bends, gain[k])  # the head turns, the path stays along +x
+        poses[:, 5:9] = bends
+        lateral = -tail_tip(poses, 1.0)[:, 2]  # left of +x is -z
+        assert predicted[k] == pytest.approx(np.ptp(lateral), rel=1e-9)
+
+
+def test_turn_clearance_follows_the_geometry_of_a_turn():
+    box = (np.array([[-1.0, 0.0, -1.0]]), np.array([[1.0, 1.0, 1.0]]))
+    position = np.array([[0.0, 0.5, 0.0]])
+    changes = np.radians([[0.0, 90.0, -90.0]])
+    clearance = turn_clearance(
+        position,
+        np.zeros(1),
+        turn_shape(changes, samples=64),
+        changes,
+        np.full((1, 3), 0.5),
+        np.array([0.2]),
+        *box,
+    )
+    # Straight on: 0.5 m then 0.2 m along +x from the centre leaves 0.3 m to the wall at x = 1.
+    assert clearance[0, 0] == pytest.approx(0.3, abs=1e-3)
+    # A left turn (positive) swings towards -z, a right turn towards +z: mirror images.
+    assert clearance[0, 1] == pytest.approx(clearance[0, 2], abs=1e-9)
+    path = turn_shape(changes, samples=64)[:, 0, 1]  # forward + 1j * left, unit length
+    assert path[-1].imag > 0.4 and path[-1].real > 0.4  # a quarter turn ends ahead and left
