@@ -293,7 +293,10 @@ class Scheduler:
         n = len(fish)
         first_member = db.bin_start[speed_bin][:, None]
         counts = db.bin_start[speed_bin + 1][:, None] - first_member
-        picks = db.members[first_member + self.rng.integers(0, counts, (n, REJECTION_DRAWS))]
+        # floor(u count) with u uniform in [0, 1) is uniform over 0..count-1 (and < count
+        # in floating point); it is several times cheaper than rng.integers with array bounds.
+        draw = (self.rng.random((n, REJECTION_DRAWS)) * counts).astype(np.int64)
+        picks = db.members[first_member + draw]
         rows = np.repeat(fish, REJECTION_DRAWS)
         sector = np.repeat(heading_sector(self.heading[fish]), REJECTION_DRAWS)
         ok = self._move_allowed(rows, self.origin[rows], sector, picks.reshape(-1))

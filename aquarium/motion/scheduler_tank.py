@@ -44,10 +44,12 @@ MAX_PATHS = 8
 
 
 def heading_sector(heading: np.ndarray, n_sectors: int = N_SECTORS) -> np.ndarray:
-    """Sector index (...,) int64 of headings (..., radians): sector j covers
+    """Sector index (...,) int64 of headings (..., radians, any turn): sector j covers
     [-pi + j delta, -pi + (j+1) delta) with delta = 2 pi / n_sectors."""
-    u = (wrap_angle(heading) + np.pi) * (n_sectors / (2 * np.pi))
-    return np.clip(np.floor(u), 0, n_sectors - 1).astype(np.int64)
+    # Counting sectors from -pi and wrapping the integer index is cheaper than wrapping the
+    # angle (numpy's float remainder is slow) and needs no clipping.
+    u = np.floor(np.multiply(heading, n_sectors / (2 * np.pi)) + n_sectors / 2)
+    return u.astype(np.int64) % n_sectors
 
 
 def rotate_y(points: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
