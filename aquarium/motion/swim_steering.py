@@ -106,11 +106,12 @@ def turn_clearance(
     Fish m at ``position`` (M, 3) with heading ``psi`` (M,) swims a turn of ``distance`` (M, C) m
     whose shape (:func:`turn_shape`) is ``shape`` (S, M or 1, C) and whose heading change is
     ``change`` (M or 1, C) radians, then goes straight on for ``reach`` (M,) m (checked at its
-    end point). Only x and z count, against the box ``lower``/``upper`` (M, 3).
+    end point). Only x and z count, against the box ``lower``/``upper`` (M, 3). With ``reach``
+    (R, M), several straight runs are checked at once and the result is (R, M, C).
     """
     start = (position[:, 0] - 1j * position[:, 2])[:, None]  # (M, 1) in the plane x - i z
     turn = distance * np.exp(1j * psi)[:, None]  # (M, C): scale and rotation of each shape
     path = start + turn * shape  # (S, M, C)
-    end = path[-1] + reach[:, None] * np.exp(1j * (psi[:, None] + change))  # (M, C)
+    end = path[-1] + reach[..., None] * np.exp(1j * (psi[:, None] + change))  # ([R,] M, C)
     box = (lower[:, 0, None], upper[:, 0, None], lower[:, 2, None], upper[:, 2, None])
     return np.minimum(_box_clearance(path, *box).min(axis=0), _box_clearance(end, *box))

@@ -410,18 +410,22 @@ class Swimmer:
 
     def _start_avoid_turns(self, idx: np.ndarray, reach: np.ndarray) -> None:
         """Turn by the smallest candidate angle, at the gentlest candidate rate, whose path and
-        straight run after it stay in the steering box; if there is none, by the angle and rate
-        that keep farthest from the walls."""
+        a straight run after it of twice the look-ahead stay in the steering box (one turn, not
+        a zigzag of small ones); failing that, a run of the look-ahead; failing that, by the
+        angle and rate that keep farthest from the walls."""
         s = self.style
         m = len(idx)
         base_rate = np.radians(_uniform(self._rng, s.avoid_turn_rate_deg_s, m))
         # Candidates (M, C), gentlest rate first and within it the smallest angle first.
         rate = base_rate[:, None] * self._avoid_factors
-        clearance = self._turn_clearance(
-            idx, self._avoid_shapes, self._avoid_changes, rate, reach[idx]
+        runs = np.stack([reach[idx], 2.0 * reach[idx]])  # (2, M)
+        clearance = self._turn_clearance(idx, self._avoid_shapes, self._avoid_changes, rate, runs)
+        safe, roomy = clearance[0] >= 0.0, clearance[1] >= 0.0
+        best = np.where(
+            roomy.any(axis=1),
+            np.argmax(roomy, axis=1),
+            np.where(safe.any(axis=1), np.argmax(safe, axis=1), np.argmax(clearance[0], axis=1)),
         )
-        safe = clearance >= 0.0
-        best = np.where(safe.any(axis=1), np.argmax(safe, axis=1), np.argmax(clearance, axis=1))
         self._begin_turns(idx, self._avoid_changes[0, best], rate[np.arange(m), best])
 
     def _turn_clearance(
@@ -435,8 +439,9 @@ class Swimmer:
         """How far (M, C) m candidate turns of fish ``idx`` (M,) keep G inside the steering box
         (negative: they leave it). ``shape`` (S, M or 1, C) complex and ``change`` (M or 1, C) rad
         describe the turns, ``rate`` (M, 1 or C) rad/s their mean yaw rate; each is followed by
-        a straight run of ``reach`` (M,) m. The path is swum at the faster of the present speed
-        and the burst's steady speed."""
+        a straight run of ``reach`` (M,) m, or several at once with ``reach`` (R, M), giving
+        (R, M, C). The path is swum at the faster of the present speed and the burst's steady
+        speed."""
         speed = np.maximum(self._speed[idx], self._steady_speed[idx])[:, None]
         duration = np.maximum(np.abs(change) / rate, MIN_TURN_S)
         return turn_clearance(
