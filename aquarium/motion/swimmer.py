@@ -72,9 +72,13 @@ class Swimmer:
     n_fish : number of fish K (at least 1).
     tank : the tank; G stays ``style.margin_lengths`` body lengths inside it.
     body_length : metres; each fish varies by up to 10 % around it (exactly it for one fish).
-    fps : frames per second of :meth:`step`.
+    fps : frames per second of :meth:`step`, at least 10.
     seed : seeds ``np.random.default_rng``; the same seed gives the same swimming.
-    style : the behaviour's numbers (:class:`SwimStyle`), carp beat-and-glide by default.
+    style : the behaviour's numbers (:class:`SwimStyle`), carp beat-and-glide by default;
+        ``CARP.steady()`` swims without glides, spontaneous turns or depth changes.
+
+    Raises :class:`AquariumError` (one line) for a bad count, length or fps, and for a tank with
+    no room for the fish to turn (2 body lengths across one way, 3 the other, 1.5 high).
 
     Attributes
     ----------
@@ -351,6 +355,9 @@ class Swimmer:
             self._start_avoid_turns(np.flatnonzero(avoid), reach)
 
     def _start_bursts(self, idx: np.ndarray) -> None:
+        """Start bursts for fish ``idx`` (M,): their beats, frequency, amplitude, the steady speed
+        that goes with them (Strouhal), the envelope levels of the basic posture, and now and
+        then a new swimming depth."""
         s, rng, m = self.style, self._rng, len(idx)
         self._beating[idx] = True
         self._beat[idx] = 0.0
@@ -385,6 +392,7 @@ class Swimmer:
         return (high * factor + middle) * factor + low
 
     def _end_bursts(self, idx: np.ndarray) -> None:
+        """The wave of fish ``idx`` (M,) has faded out: they glide for a drawn time."""
         s = self.style
         self._beating[idx] = False
         self._envelope[idx] = 0.0
