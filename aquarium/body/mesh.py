@@ -14,12 +14,65 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse
 
+from aquarium.body import nurbs
 from aquarium.body.fins import FinArrays
-from aquarium.body.net import BodyNet
+from aquarium.body.net import DEGREE_U, DEGREE_V, RING, BodyNet
 
 TERMS = 12  # non-zero weights per vertex: (3 + 1) along u × (2 + 1) around v
+ALONG_TERMS = DEGREE_U + 1  # rings a body vertex depends on
+AROUND_TERMS = DEGREE_V + 1  # points of each of those rings
 PART_BODY = 0
 PART_FIN = 1
+
+
+@dataclass(frozen=True, eq=False)
+class SeparableBody:
+    """The body vertices of a :class:`FishMesh` in factored form (the mesh's first ``Vb``).
+
+    Every ring of the net carries the same rational weights around (1, √2/2, …) and weight 1
+    along u, so the rational basis factors: ``R_ij(u, v) = N_i(u) m_j(v)`` with ``N`` the cubic
+    B-spline basis along u and ``m`` the rational quadratic basis around v. A vertex is then
+
+    - ``S   = Σ_i along[i]    Σ_j around[j]    P[ring + i, point + j]``
+    - ``S_u = Σ_i along_du[i] Σ_j around[j]    P[ring + i, point + j]``
+    - ``S_v = Σ_i along_dv[i] Σ_j around_dv[j] P[ring + i, point + j]``
+
+    (ring points taken modulo 8), i.e. ``along_dv = N`` and ``around_dv = m'`` away from the
+    poles. At a pole the tangent plane is spanned by two S_u taken a quarter-turn apart (see
+    :func:`body_arrays`); there ``along_dv = ±N'`` and ``around_dv = m(1/4)``. The pair is the
+    mesh's ``(S_u, S_v)`` everywhere except at the tail pole, where it is ``(S_v, -S_u)``:
+    the same tangent plane and the same outward normal ``cross(S_u, S_v)``.
+
+    Attributes (Vb body vertices)
+    ----------
+    ring : (Vb,) int32, the first of the 4 rings.
+    point : (Vb,) int32, the first of the 3 ring points (0..7; the next ones modulo 8).
+    along, along_du, along_dv : (Vb, 4) float64.
+    around, around_dv : (Vb, 3) float64.
+    """
+
+    ring: np.ndarray
+    point: np.ndarray
+    along: np.ndarray
+    along_du: np.ndarray
+    along_dv: np.ndarray
+    around: np.ndarray
+    around_dv: np.ndarray
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self.ring)
+
+    def expand(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The 12-term form: ``index`` (Vb, 12) into the flattened net and the weights of
+        S, S_u, S_v (Vb, 12) float64, terms ordered ring-major like :class:`FishMesh`'s."""
+        rings = self.ring[:, None, None] + np.arange(ALONG_TERMS)[None, :, None]
+        points = (self.point[:, None, None] + np.arange(AROUND_TERMS)[None, None, :]) % RING
+        index = (rings * RING + points).reshape(-1, TERMS)
+        pairs = ((self.along, self.around), (self.along_du, self.around),
+                 (self.along_dv, self.around_dv))
+        outer = [x[:, :, None] * y[:, None, :] for x, y in pairs]
+        return index, *(w.reshape(-1, TERMS) for w in outer)
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,6 +102,8 @@ class FishMesh:
     along: int
     around: int
     _exact: tuple[np.ndarray, np.ndarray, np.ndarray] = field(repr=False)
+    separable: SeparableBody | None = field(default=None, repr=False)
+    """The body vertices (the first ``separable.n_vertices``) in factored form."""
 
     @property
     def n_vertices(self) -> int:
@@ -134,6 +189,63 @@ def body_arrays(net: BodyNet, along: int, around: int):
     return index, weight, weight_du, weight_dv, uv, triangles
 
 
+def _rational_around(net: BodyNet, v: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Around-the-ring factors at ``v`` (N,): first ring point ``point`` (N,) (index into the
+    9-point ring, the last one repeating the first) and ``m``, ``m'`` (N, 3), the rational
+    quadratic basis ``n_j w_j / Σ n_k w_k`` and its derivative (quotient rule)."""
+    weights = net.weights
+    if not np.all(weights == weights[:1]):
+        raise ValueError("the ring weights differ between rings: the surface is not separable")
+    spans, n, dn = nurbs.basis_functions(net.knots_v, DEGREE_V, v)
+    cols = (spans - DEGREE_V)[:, None] + np.arange(AROUND_TERMS)
+    w = weights[0][cols]
+    total = (n * w).sum(axis=1, keepdims=True)
+    total_v = (dn * w).sum(axis=1, keepdims=True)
+    m = n * w / total
+    return cols[:, 0], m, (dn * w - m * total_v) / total
+
+
+def _around_over(net: BodyNet, v: float, point: int) -> np.ndarray:
+    """``m(v)`` (3,) re-expressed over ring points ``point .. point + 2``; the pole tangents
+    need a basis taken a quarter-turn away over the pole vertex's own points."""
+    first, m, _ = _rational_around(net, np.array([v]))
+    full = np.zeros(2 * RING + 1)
+    full[first[0] : first[0] + AROUND_TERMS] = m[0]
+    full[: RING + 1] += full[RING:]  # ring point 8 + j is point j
+    out = full[point : point + AROUND_TERMS].copy()
+    if not np.isclose(out.sum(), 1.0, rtol=0.0, atol=1e-12):
+        raise ValueError("pole tangent needs a ring point outside the vertex's three")
+    return out
+
+
+def separable_body(net: BodyNet, along: int, around: int) -> SeparableBody:
+    """The body grid of :func:`body_arrays` (same vertex order) in factored form."""
+    u, v = body_parameters(along, around)
+    uu, vv = np.meshgrid(u[1:-1], v, indexing="ij")
+    uu, vv = uu.ravel(), vv.ravel()
+    spans, n_u, dn_u = nurbs.basis_functions(net.knots_u, DEGREE_U, uu)
+    point, m, dm = _rational_around(net, vv)
+    # Poles: S = N(u0) m(0), S_u = N'(u0) m(0), S_v = ±N'(u0) m(1/4) (see body_arrays).
+    p_spans, p_n, p_dn = nurbs.basis_functions(net.knots_u, DEGREE_U, np.array([0.0, 1.0]))
+    p_point, p_m, _ = _rational_around(net, np.array([0.0, 0.0]))
+    quarter = np.stack([_around_over(net, 0.25, int(j)) for j in p_point])
+    # At the tail the mesh's pair is (N' m(1/4), N' m(0)); ours is (N' m(0), -N' m(1/4)).
+    p_dv = p_dn * np.array([1.0, -1.0])[:, None]
+
+    def poles(rows: np.ndarray, body_rows: np.ndarray) -> np.ndarray:
+        return np.concatenate([rows[:1], body_rows, rows[1:]])
+
+    return SeparableBody(
+        ring=poles(p_spans - DEGREE_U, spans - DEGREE_U).astype(np.int32),
+        point=poles(p_point, point).astype(np.int32),
+        along=poles(p_n, n_u),
+        along_du=poles(p_dn, dn_u),
+        along_dv=poles(p_dv, n_u),
+        around=poles(p_m, m),
+        around_dv=poles(quarter, dm),
+    )
+
+
 def _aligned(index: np.ndarray, weight: np.ndarray, target: np.ndarray) -> np.ndarray:
     """Weights (12,) over ``index`` re-expressed over the index list ``target`` (12,).
 
@@ -195,4 +307,5 @@ def build_mesh(net: BodyNet, fins: FinArrays, along: int, around: int) -> FishMe
         along=along,
         around=around,
         _exact=exact,
+        separable=separable_body(net, along, around),
     )
