@@ -15,12 +15,13 @@ from __future__ import annotations
 
 import numpy as np
 
-LINKS_BEHIND_G = np.array([1.0, 1.0, 1.0, 2.0]) / 7.0
+from aquarium.body.skeleton import JOINT_STATIONS
+
+LINKS_BEHIND_G = np.diff(JOINT_STATIONS)[1:]
 """(4,) lengths of the links 2-3, 3-4, 4-5, 5-7 as fractions of the body length."""
 
-JOINT_SPACING = 1.0 / 7.0
+JOINT_SPACING = float(JOINT_STATIONS[2] - JOINT_STATIONS[1])
 """Distance between consecutive bend joints (2, 3, 4, 5) as a fraction of the body length."""
-
 
 _CUMULATE = np.triu(np.ones((4, 4)))
 """``bends @ _CUMULATE`` sums each bend with those in front of it (a cumsum that is one matmul)."""
