@@ -25,6 +25,7 @@ from aquarium.motion.graph import SegmentGraph, build_graph
 from aquarium.motion.library import SegmentLibrary
 from aquarium.motion.scheduler_database import SegmentDatabase, build_database
 from aquarium.motion.scheduler_tank import (
+    box_room,
     build_paths,
     build_recovery,
     end_state,
@@ -199,7 +200,8 @@ class Scheduler:
         Returns ok (n,) bool, end G (n, 3) and end heading (n,).
         """
         scale = self.scale[fish]
-        ok = self._move_allowed(fish, start, heading_sector(heading), segment)
+        room = box_room(self.lower[fish], self.upper[fish], start)
+        ok = move_allowed(self.bounds, room, scale, heading_sector(heading), segment)
         end, end_heading = end_state(self.database, start, heading, segment, scale)
         return ok, end, end_heading
 
@@ -271,15 +273,12 @@ class Scheduler:
             chosen[free] = self._choose_random(fish[free], speed_bin[free])
         return chosen
 
-    def _move_allowed(
-        self, fish: np.ndarray, start: np.ndarray, sector: np.ndarray, segment: np.ndarray
-    ) -> np.ndarray:
-        """:func:`move_allowed` for (n,) moves of ``fish`` from G ``start`` (n, 3) m with start
-        heading sectors ``sector`` (n,)."""
-        return move_allowed(
-            self.bounds, self.lower[fish], self.upper[fish], start, sector, segment,
-            self.scale[fish],
-        )
+    def _candidates_allowed(self, fish: np.ndarray, candidates: np.ndarray) -> np.ndarray:
+        """The tank rule (n, W) bool for candidate segments (n, W) of ``fish`` (n,) at their
+        segment end (the placement in origin and heading)."""
+        room = box_room(self.lower[fish], self.upper[fish], self.origin[fish])
+        sector = heading_sector(self.heading[fish])
+        return move_allowed(self.bounds, room, self.scale[fish], sector, candidates)
 
     def _choose_random(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
         """A uniform random allowed successor (n,) for each of ``fish`` (n,) in ``speed_bin``.
@@ -296,11 +295,8 @@ class Scheduler:
         # floor(u count) with u uniform in [0, 1) is uniform over 0..count-1 (and < count
         # in floating point); it is several times cheaper than rng.integers with array bounds.
         draw = (self.rng.random((n, REJECTION_DRAWS)) * counts).astype(np.int64)
-        picks = db.members[first_member + draw]
-        rows = np.repeat(fish, REJECTION_DRAWS)
-        sector = np.repeat(heading_sector(self.heading[fish]), REJECTION_DRAWS)
-        ok = self._move_allowed(rows, self.origin[rows], sector, picks.reshape(-1))
-        ok = ok.reshape(n, REJECTION_DRAWS)
+        picks = db.members[first_member + draw]  # (n, REJECTION_DRAWS)
+        ok = self._candidates_allowed(fish, picks)
         chosen = picks[np.arange(n), ok.argmax(axis=1)]
         rest = np.flatnonzero(~ok.any(axis=1))
         if len(rest):
@@ -311,12 +307,8 @@ class Scheduler:
     def options(self, fish: np.ndarray, speed_bin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """All successors (n, W) of fish at a segment end (padded -1) and the tank rule."""
         options = self.successors[speed_bin]
-        n, width = options.shape
-        rows = np.repeat(fish, width)
-        seg = np.where(options >= 0, options, 0).reshape(-1)
-        sector = np.repeat(heading_sector(self.heading[fish]), width)
-        ok = self._move_allowed(rows, self.origin[rows], sector, seg)
-        return options, ok.reshape(n, width) & (options >= 0)
+        ok = self._candidates_allowed(fish, np.where(options >= 0, options, 0))
+        return options, ok & (options >= 0)
 
     def pick_allowed(
         self, fish: np.ndarray, speed_bin: np.ndarray, options: np.ndarray, ok: np.ndarray

@@ -363,29 +363,37 @@ def _round_down(values: np.ndarray) -> np.ndarray:
     return np.where(low > values, np.nextafter(low, np.float32(-np.inf)), low)
 
 
+def box_room(lower: np.ndarray, upper: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """(6, n) float64, the room a move from G ``start`` (n, 3) has inside [lower, upper]
+    ((n, 3) or (3,), m): ``lower - start`` (x, y, z), then ``start - upper``; a box from the
+    table fits when ``scale * box >= room`` in all six rows."""
+    return np.concatenate([lower - start, start - upper], axis=1).T
+
+
 def move_allowed(
     bounds: SectorBounds,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    start: np.ndarray,
+    room: np.ndarray,
+    scale: np.ndarray,
     sector: np.ndarray,
     segment: np.ndarray,
-    scale: np.ndarray,
 ) -> np.ndarray:
-    """The tank rule for (n,) moves: the segment is safe AND ends recoverable, by table lookup.
+    """The tank rule by table lookup: each candidate segment is safe AND ends recoverable.
 
     Parameters
     ----------
-    lower, upper : (n, 3) corners of the allowed region for G (m).
-    start : (n, 3) G at the segment's first frame (m); sector : (n,) int64 start heading
-        sector (:func:`heading_sector`).
-    segment : (n,) int64 core positions; scale : (n,) fish body length over the library's.
+    room : (6, n) float64 from :func:`box_room` for n start states.
+    scale : (n,) fish body length over the library's.
+    sector : (n,) int64 start heading sectors (:func:`heading_sector`).
+    segment : (n,) or (n, W) int64 core positions: one or W candidates per state.
 
-    Returns (n,) bool: some recovery path's box (segment included) fits inside [lower, upper].
+    Returns bool, shaped like ``segment``: some recovery path's box (segment included) fits.
+    Candidates of one state share its room, scale and sector by broadcasting, so nothing is
+    repeated per candidate.
     """
-    boxes = np.take(bounds.table, segment * bounds.n_sectors + sector, axis=2)  # (6, P, n)
-    # A box fits when start + s lo >= lower and start + s hi <= upper, i.e. when
-    # s lo >= lower - start and s (-hi) >= start - upper.
-    room = np.concatenate([lower - start, start - upper], axis=1).T[:, None, :]  # (6, 1, n)
-    fits = np.multiply(boxes, scale, dtype=np.float64) >= room
+    n = len(sector)
+    trailing = (1,) * (segment.ndim - 1)
+    column = segment * bounds.n_sectors + sector.reshape(n, *trailing)
+    boxes = np.take(bounds.table, column, axis=2)  # (6, P, n, ...)
+    scaled = np.multiply(boxes, scale.reshape(n, *trailing), dtype=np.float64)
+    fits = scaled >= room.reshape(6, 1, n, *trailing)
     return np.logical_and.reduce(fits, axis=0).any(axis=0)
