@@ -118,9 +118,7 @@ class Scheduler:
         # more advance; scratch rows for the placement.
         self._pose_buffers = (np.zeros((k, 9)), np.zeros((k, 9)))
         self._poses = self._pose_buffers[0]
-        self._local_columns = np.ascontiguousarray(db.poses[:, [GX, GY, GZ, RY]].T)  # (4, F)
-        self._local = np.empty((4, k))
-        self._scratch = np.empty((2, k))
+        self._scratch = np.empty((3, k))
         self.steering = None
         self.target = np.full(k, -1, dtype=np.int64)
         self._place_start(start)
@@ -212,35 +210,33 @@ class Scheduler:
         """Place every fish's current local pose: ``G = origin + scale R_y(heading) p`` and
         ``ry = heading + ry_local``; the other angles are taken as they are."""
         poses = self._pose_buffers[self.frame_index % 2]
-        # Whole rows are gathered once into the output buffer (they carry rz and the bends);
-        # x, y, z and ry are gathered again from the transposed table, so that the placement
-        # arithmetic runs on contiguous (K,) rows instead of strided columns of the (K, 9)
-        # buffer, and each placed column is written only once.
+        # One gather of whole rows into the output buffer, then the placement in place with
+        # (K,) scratch rows: no (K, 9) temporaries, and each placed column is written once.
         np.take(self.database.poses, self._row, axis=0, out=poses)
-        np.take(self._local_columns, self._row, axis=1, out=self._local)
-        x, y, z, ry = self._local
-        a, b = self._scratch
-        # R_y: x' = cos x + sin z, z' = cos z - sin x; then scale and move to the origin.
+        x, y, z, ry = poses[:, GX], poses[:, GY], poses[:, GZ], poses[:, RY]
+        a, b, c = self._scratch
+        # R_y: x' = cos x + sin z (into a), z' = cos z - sin x (into c), before either is
+        # overwritten; then scale and move to the origin.
         np.multiply(self.cos, x, out=a)
         np.multiply(self.sin, z, out=b)
         a += b
-        a *= self.scale
-        np.add(a, self.origin[:, 0], out=poses[:, GX])
-        np.multiply(self.cos, z, out=a)
+        np.multiply(self.cos, z, out=c)
         np.multiply(self.sin, x, out=b)
-        a -= b
+        c -= b
         a *= self.scale
-        np.add(a, self.origin[:, 2], out=poses[:, GZ])
+        np.add(a, self.origin[:, 0], out=x)
+        c *= self.scale
+        np.add(c, self.origin[:, 2], out=z)
         np.multiply(y, self.scale, out=a)
-        np.add(a, self.origin[:, 1], out=poses[:, GY])
+        np.add(a, self.origin[:, 1], out=y)
         # ry - 2 pi floor((ry + pi) / 2 pi) wraps into [-pi, pi) like wrap_angle, but floor is
         # several times cheaper than numpy's float remainder.
-        ry += self.heading
-        np.add(ry, np.pi, out=a)
+        np.add(ry, self.heading, out=c)
+        np.add(c, np.pi, out=a)
         a *= 1 / (2 * np.pi)
         np.floor(a, out=a)
         a *= 2 * np.pi
-        np.subtract(ry, a, out=poses[:, RY])
+        np.subtract(c, a, out=ry)
         self._poses = poses
 
     def _check_arrivals(self) -> None:
