@@ -18,8 +18,9 @@ The per-frame test is one table lookup per (fish, candidate segment). For each s
 sector (``N_SECTORS`` sectors of the full turn) and recovery path of the bin it ends in,
 :class:`SectorBounds` holds a box that contains every frame's G of the segment AND every point of
 the recovery path after it, for ANY start heading in the sector. A box that fits inside the tank
-therefore proves both "safe" and "ends recoverable" at once, and implies the exact check (a
-conservative test: it may refuse a move that would fit, never allow one that does not). Why the
+therefore proves both "safe" and "ends recoverable" at once: the path then fits exactly from
+the segment's end, where :func:`recovery_segment` finds it (a conservative test: it may refuse a
+move that would fit, never allow one that does not). Why the
 sector box holds: a local point p placed at heading h within half a sector width (delta / 2) of
 the sector's centre lies within 2 |p_xz| sin(delta / 4) of p placed at the centre, which widens
 the box horizontally; each point also carries a pad (the footprint radius that covers the frames
@@ -121,7 +122,8 @@ class Recovery:
 
 # An orbit must turn by at least this much per lap (smaller turns circle too wide to help).
 MIN_ORBIT_TURN_RAD = np.radians(10.0)
-# ... and end within this height of its start (the library rounds positions to micrometres).
+# ... and end within this height of its start (the library rounds positions to micrometres);
+# repeated laps may drift by this much each, which the wall margin (centimetres) absorbs.
 ORBIT_CLIMB_TOLERANCE_M = 2e-6
 
 
