@@ -25,8 +25,8 @@ def ctx(gl_context):
 
 
 def test_every_shader_file_starts_with_version():
-    for name in ("tank.vert", "tank.frag", "fish.vert", "fish.frag", "line.vert", "line.frag",
-                 "marker.vert", "marker.frag"):
+    for name in ("tank.vert", "tank.frag", "fish_body.vert", "fish_fin.vert", "fish.frag",
+                 "line.vert", "line.frag", "marker.vert", "marker.frag"):
         assert read_shader_file(name).startswith("#version 330 core\n")
 
 

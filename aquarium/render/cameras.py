@@ -79,6 +79,12 @@ class Camera:
         w, h = self.size
         return np.stack([(ndc[..., 0] + 1) / 2 * w, (1 - ndc[..., 1]) / 2 * h], axis=-1)
 
+    def view_depth(self, points: np.ndarray) -> np.ndarray:
+        """(...,) metres from the camera's plane to world points (..., 3) along the view
+        direction (larger is farther)."""
+        view = self.view
+        return -(np.asarray(points, dtype=np.float64) @ view[2, :3] + view[2, 3])
+
     def pixels_per_metre(self, points: np.ndarray) -> np.ndarray:
         """(...,) how many pixels one metre at each world point (..., 3) spans on screen."""
         raise NotImplementedError

@@ -1,10 +1,11 @@
 """The fish on the GPU: N deforming NURBS bodies, instanced, one draw per level of detail.
 
 Per frame the only uploads are the control nets of all fish (one RGB32F texture, a row per
-fish) and, per level, the indices of the fish drawn at that level; the vertex shader evaluates
-the surface exactly from the constant per-vertex weights of :class:`aquarium.body.FishMesh`.
-Bodies are drawn first, opaque; fins after them, blended and without depth writes, so a fin
-never hides the body behind it and fins read as translucent.
+fish) and, per level, the instance rows of the fish drawn at that level (index and looks);
+the vertex shaders evaluate the surface exactly from constant per-vertex factors
+(:mod:`aquarium.render.fish_geometry`). Bodies are drawn first, opaque, nearest first; fins
+after them, single plates without culling, blended and without depth writes, farthest first,
+so a fin never hides the body behind it and fins read as translucent.
 """
 
 from __future__ import annotations
@@ -14,49 +15,58 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from aquarium.body import FishMesh, FishModel
+from aquarium.body import FishModel
+from aquarium.body.net import RING
 from aquarium.pose import POSITION
 from aquarium.render import attributes as attr
 from aquarium.render.appearance import FishAppearance
 from aquarium.render.cameras import Camera
 from aquarium.render.context import translucent_writes
+from aquarium.render.fish_geometry import BODY_FORMAT, FIN_FORMAT, level_geometry
 from aquarium.render.lod import TARGET_EDGE_PX, bin_by_level, choose_levels, relative_edge_lengths
 from aquarium.render.shaders import create_program
 from aquarium.render.uniforms import FRAME
 
-NETS_UNIT, INFO_UNIT, PATTERNS_UNIT = 1, 2, 3
-VERTEX_FORMAT = "4i 4i 4i " + " ".join(["4f"] * 9) + " 3f"
+NETS_UNIT, PATTERNS_UNIT = 1, 3
+# Per-instance rows: the fish index (its int32 bits) and its looks, attributes.INSTANCE order.
+INSTANCE_FORMATS = ("1i", "4f", "4f", "3f")
+INSTANCE_WIDTH = 12  # float32 columns of an instance row
 # A bent fish stays inside the sphere around G that holds the straight fish, since bending
 # only folds the body towards G; the margin covers the fins' flapping.
 BOUND_MARGIN = 1.15
 
 
-def vertex_rows(mesh: FishMesh) -> np.ndarray:
-    """Interleaved vertex data (V, 51) float32 in :data:`attributes.FISH_VERTEX` order: the 12
-    indices (their int32 bits), the 12 position, 12 du and 12 dv weights, then u, v, part."""
-    columns = [
-        mesh.indices.astype(np.int32).view(np.float32),
-        mesh.weights,
-        mesh.weights_du,
-        mesh.weights_dv,
-        mesh.uv,
-        mesh.part.astype(np.float32)[:, None],
-    ]
-    return np.ascontiguousarray(np.hstack(columns), dtype=np.float32)
+def instance_format(program: moderngl.Program) -> tuple[str, list[str]]:
+    """The per-instance buffer format for ``program`` and the attribute names it binds: the
+    linker drops inputs a program does not use, and their bytes are skipped."""
+    parts, names = [], []
+    for name, fmt in zip(attr.INSTANCE, INSTANCE_FORMATS, strict=True):
+        if name in program:
+            parts.append(fmt)
+            names.append(name)
+        else:
+            parts.append(f"{4 * int(fmt[0])}x")
+    return " ".join(parts) + "/i", names
 
 
 @dataclass
 class _Level:
-    """GPU data of one level: vertices, body and fin triangles, its instance list."""
+    """GPU data of one level: body and fin vertices and triangles, their instance lists."""
 
-    vertices: moderngl.Buffer
+    body_vertices: moderngl.Buffer
     body: moderngl.Buffer
+    fin_vertices: moderngl.Buffer
     fins: moderngl.Buffer
-    instances: moderngl.Buffer | None = None
+    body_triangles: int
+    fin_triangles: int
+    body_instances: moderngl.Buffer | None = None
+    fin_instances: moderngl.Buffer | None = None
     body_vao: moderngl.VertexArray | None = None
     fins_vao: moderngl.VertexArray | None = None
-    body_triangles: int = 0
-    fin_triangles: int = 0
+
+    def resources(self) -> tuple:
+        return (self.body_vao, self.fins_vao, self.body_instances, self.fin_instances,
+                self.body_vertices, self.body, self.fin_vertices, self.fins)
 
 
 class FishPass:
@@ -75,25 +85,32 @@ class FishPass:
         self.ctx = ctx
         self.model = model
         self.target_edge_px = target_edge_px
-        self.program = create_program(
-            ctx, "fish.vert", "fish.frag", attributes=(*attr.FISH_VERTEX, attr.FISH_INSTANCE)
+        self.body_program = create_program(
+            ctx, "fish_body.vert", "fish.frag", defines={"RING_POINTS": RING},
+            attributes=(*attr.BODY_VERTEX, attr.FISH_INSTANCE, attr.FISH_MATERIAL,
+                        attr.FISH_TINT),
         )
-        FRAME.bind(self.program)
-        self.program["u_nets"] = NETS_UNIT
-        self.program["u_fish_info"] = INFO_UNIT
-        self.program["u_patterns"] = PATTERNS_UNIT
+        self.fin_program = create_program(
+            ctx, "fish_fin.vert", "fish.frag", defines={"FINS": 1},
+            attributes=(*attr.FIN_VERTEX, attr.FISH_INSTANCE, attr.FISH_FIN_COLOUR,
+                        attr.FISH_TINT),
+        )
+        for program in (self.body_program, self.fin_program):
+            FRAME.bind(program)
+            program["u_nets"] = NETS_UNIT
+        self.body_program["u_patterns"] = PATTERNS_UNIT
 
         self.levels: list[_Level] = []
         for mesh in model.levels:
-            fin_tri = np.all(mesh.part[mesh.triangles] == 1, axis=1)
-            level = _Level(
-                vertices=ctx.buffer(vertex_rows(mesh).tobytes()),
-                body=ctx.buffer(np.ascontiguousarray(mesh.triangles[~fin_tri]).tobytes()),
-                fins=ctx.buffer(np.ascontiguousarray(mesh.triangles[fin_tri]).tobytes()),
-                body_triangles=int((~fin_tri).sum()),
-                fin_triangles=int(fin_tri.sum()),
-            )
-            self.levels.append(level)
+            geometry = level_geometry(mesh)
+            self.levels.append(_Level(
+                body_vertices=ctx.buffer(geometry.body_rows.tobytes()),
+                body=ctx.buffer(geometry.body_triangles.tobytes()),
+                fin_vertices=ctx.buffer(geometry.fin_rows.tobytes()),
+                fins=ctx.buffer(geometry.fin_triangles.tobytes()),
+                body_triangles=len(geometry.body_triangles),
+                fin_triangles=len(geometry.fin_triangles),
+            ))
 
         rest = np.zeros(9)
         rest_net = model.control_nets(rest[None])[0]
@@ -104,16 +121,16 @@ class FishPass:
 
         self.capacity = 0
         self.nets: moderngl.Texture | None = None
-        self.info: moderngl.Texture | None = None
         self.patterns: moderngl.TextureArray | None = None
         self.appearance: FishAppearance | None = None
+        self._looks = np.zeros((0, INSTANCE_WIDTH), dtype=np.float32)
         self.triangles_drawn = 0
         self.fish_per_level = np.zeros(len(self.levels), dtype=np.int64)
 
     # -- resources ------------------------------------------------------------------------
 
     def _ensure_capacity(self, n_fish: int) -> None:
-        """Grow the per-fish textures and instance buffers (doubling) to hold ``n_fish``."""
+        """Grow the control-net texture and instance buffers (doubling) to hold ``n_fish``."""
         if n_fish <= self.capacity:
             return
         capacity = max(16, 1 << int(np.ceil(np.log2(n_fish))))
@@ -121,24 +138,29 @@ class FishPass:
             self.nets.release()
         self.nets = self.ctx.texture((self.model.n_control, capacity), 3, dtype="f4")
         self.nets.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        body_instance = instance_format(self.body_program)
+        fin_instance = instance_format(self.fin_program)
+        row_bytes = 4 * INSTANCE_WIDTH
         for level in self.levels:
-            for obj in (level.body_vao, level.fins_vao, level.instances):
+            for obj in (level.body_vao, level.fins_vao, level.body_instances,
+                        level.fin_instances):
                 if obj is not None:
                     obj.release()
-            level.instances = self.ctx.buffer(reserve=4 * capacity, dynamic=True)
-            vertex_spec = (level.vertices, VERTEX_FORMAT, *attr.FISH_VERTEX)
-            instance_spec = (level.instances, "1i/i", attr.FISH_INSTANCE)
+            level.body_instances = self.ctx.buffer(reserve=row_bytes * capacity, dynamic=True)
+            level.fin_instances = self.ctx.buffer(reserve=row_bytes * capacity, dynamic=True)
             level.body_vao = self.ctx.vertex_array(
-                self.program, [vertex_spec, instance_spec], index_buffer=level.body,
-                index_element_size=4,
+                self.body_program,
+                [(level.body_vertices, BODY_FORMAT, *attr.BODY_VERTEX),
+                 (level.body_instances, body_instance[0], *body_instance[1])],
+                index_buffer=level.body, index_element_size=4,
             )
             level.fins_vao = self.ctx.vertex_array(
-                self.program, [vertex_spec, instance_spec], index_buffer=level.fins,
-                index_element_size=4,
+                self.fin_program,
+                [(level.fin_vertices, FIN_FORMAT, *attr.FIN_VERTEX),
+                 (level.fin_instances, fin_instance[0], *fin_instance[1])],
+                index_buffer=level.fins, index_element_size=4,
             )
         self.capacity = capacity
-        if self.appearance is not None:
-            self._upload_info(self.appearance)
 
     def set_appearance(self, appearance: FishAppearance) -> None:
         """Upload the looks of ``appearance.n_fish`` fish (done once, not per frame)."""
@@ -153,15 +175,14 @@ class FishPass:
         self.patterns.repeat_y = True  # around v: the seam v = 0 = 1 wraps
         self.patterns.build_mipmaps()
         self.patterns.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
-        self._upload_info(appearance)
-
-    def _upload_info(self, appearance: FishAppearance) -> None:
-        if self.info is not None:
-            self.info.release()
-        rows = np.zeros((self.capacity, 3, 4), dtype=np.float32)
-        rows[: appearance.n_fish] = appearance.info_rows()
-        self.info = self.ctx.texture((3, self.capacity), 4, rows.tobytes(), dtype="f4")
-        self.info.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        # One instance row per fish; a frame's instance lists are rows of it, in draw order.
+        info = appearance.info_rows()  # (K, 3, 4)
+        looks = np.zeros((appearance.n_fish, INSTANCE_WIDTH), dtype=np.float32)
+        looks[:, 0] = np.arange(appearance.n_fish, dtype=np.int32).view(np.float32)
+        looks[:, 1:5] = info[:, 0]
+        looks[:, 5:9] = info[:, 1]
+        looks[:, 9:12] = info[:, 2, :3]
+        self._looks = looks
 
     # -- per frame ------------------------------------------------------------------------
 
@@ -188,42 +209,50 @@ class FishPass:
             raise ValueError(f"{k} fish to draw but looks set for "
                              f"{0 if self.appearance is None else self.appearance.n_fish}")
         self._ensure_capacity(k)
+        centres = poses[:, POSITION]
+        levels = self.choose_levels(camera, centres, lengths)
+        # Nearest first within a level: opaque bodies then hide what lies behind them before
+        # it is shaded (early depth test); the blended fins go the other way, farthest first.
+        order, starts = bin_by_level(levels, len(self.levels), camera.view_depth(centres))
+        if len(order) == 0:
+            return
         nets = self.model.control_nets(poses, lengths)
         self.nets.write(nets.astype(np.float32).tobytes(), viewport=(0, 0, nets.shape[1], k))
 
-        order, starts = bin_by_level(self.choose_levels(camera, poses[:, POSITION], lengths),
-                                     len(self.levels))
         counts = np.diff(starts)
         self.fish_per_level[:] = counts
+        rows = self._looks[order]
         for level, start, count in zip(self.levels, starts, counts, strict=False):
             if count:
-                level.instances.write(order[start : start + count].tobytes())
+                chosen = rows[start : start + count]
+                level.body_instances.write(chosen.tobytes())
+                level.fin_instances.write(chosen[::-1].tobytes())
                 self.triangles_drawn += int(count) * (level.body_triangles + level.fin_triangles)
 
         ctx = self.ctx
         self.nets.use(NETS_UNIT)
-        self.info.use(INFO_UNIT)
         self.patterns.use(PATTERNS_UNIT)
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        self.program["u_fins"] = False
         for level, count in zip(self.levels, counts, strict=True):
             if count and level.body_triangles:
                 level.body_vao.render(moderngl.TRIANGLES, instances=int(count))
+        # Fins: one plate seen from either side, so no culling; translucent, so blended and
+        # without depth writes, coarse levels (far fish) first.
+        ctx.disable(moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        self.program["u_fins"] = True
         with translucent_writes(ctx.fbo, ids=True):  # a fin's ID marks the fish it belongs to
-            for level, count in zip(self.levels, counts, strict=True):
+            for level, count in reversed(list(zip(self.levels, counts, strict=True))):
                 if count and level.fin_triangles:
                     level.fins_vao.render(moderngl.TRIANGLES, instances=int(count))
         ctx.disable(moderngl.BLEND)
+        ctx.enable(moderngl.CULL_FACE)
 
     def release(self) -> None:
         for level in self.levels:
-            for obj in (level.body_vao, level.fins_vao, level.instances, level.vertices,
-                        level.body, level.fins):
+            for obj in level.resources():
                 if obj is not None:
                     obj.release()
-        for obj in (self.nets, self.info, self.patterns, self.program):
+        for obj in (self.nets, self.patterns, self.body_program, self.fin_program):
             if obj is not None:
                 obj.release()

@@ -46,13 +46,20 @@ def choose_levels(
     return np.where(fits.any(axis=1), coarsest, 0)
 
 
-def bin_by_level(levels: np.ndarray, n_levels: int) -> tuple[np.ndarray, np.ndarray]:
-    """Fish indices grouped by level: ``order`` (M,) int32 fish indices sorted by level
-    (stable, so fish keep their order within a level) and ``starts`` (n_levels + 1,) such that
-    level l draws ``order[starts[l]:starts[l + 1]]``. Fish with level -1 (culled) are left out.
+def bin_by_level(
+    levels: np.ndarray, n_levels: int, keys: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Fish indices grouped by level: ``order`` (M,) int32 fish indices sorted by level and,
+    within a level, by ``keys`` (K,) ascending (e.g. the distance from the camera; None keeps
+    the fish's own order; ties keep it too), and ``starts`` (n_levels + 1,) such that level l
+    draws ``order[starts[l]:starts[l + 1]]``. Fish with level -1 (culled) are left out.
     """
     visible = np.flatnonzero(levels >= 0)
-    order = visible[np.argsort(levels[visible], kind="stable")].astype(np.int32)
+    if keys is None:
+        ranking = np.argsort(levels[visible], kind="stable")
+    else:
+        ranking = np.lexsort((np.asarray(keys)[visible], levels[visible]))
+    order = visible[ranking].astype(np.int32)
     counts = np.bincount(levels[visible], minlength=n_levels)
     starts = np.concatenate([[0], np.cumsum(counts)])
     return order, starts

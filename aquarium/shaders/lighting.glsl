@@ -67,14 +67,18 @@ float depth_light(vec3 p) {
     return 1.0 - depth_darkening * depth;
 }
 
-// Diffuse + hemisphere ambient + a Blinn-Phong highlight.
-vec3 shade(vec3 p, vec3 n, vec3 albedo, float specular, float shininess) {
+// Diffuse + hemisphere ambient + a Blinn-Phong highlight for unit normal n and unit vector v
+// towards the camera, before the light's dimming with depth.
+vec3 shade_towards(vec3 n, vec3 v, vec3 albedo, float specular, float shininess) {
     vec3 l = light_direction.xyz;
-    vec3 v = towards_camera(p);
     float diffuse = max(dot(n, l), 0.0);
     vec3 ambient = mix(ambient_bottom.rgb, ambient_top.rgb, 0.5 + 0.5 * n.y);
     vec3 h = normalize(l + v);
     float highlight = pow(max(dot(n, h), 0.0), shininess) * step(0.0, dot(n, l));
-    vec3 lit = albedo * (ambient + diffuse * light_colour.rgb) + specular * highlight * light_colour.rgb;
-    return lit * depth_light(p);
+    return albedo * (ambient + diffuse * light_colour.rgb) + specular * highlight * light_colour.rgb;
+}
+
+// The same at world point p, dimmed with depth.
+vec3 shade(vec3 p, vec3 n, vec3 albedo, float specular, float shininess) {
+    return shade_towards(n, towards_camera(p), albedo, specular, shininess) * depth_light(p);
 }
