@@ -13,7 +13,10 @@ chooses among the successors the tank rule allows (never an unsafe one):
   (frames so far; horizontal distance over the typical speed plus heading error over the best
   turn rate; or the height still to climb over the best climb rate, whichever is longer).
   The first segment of the best chain is taken, and the search is redone at the next
-  segment end.
+  segment end. The estimate can be optimistic for a point close to the glass, where the tank
+  rule leaves only a narrow approach: the deterministic search then repeats the same near
+  miss, lap after lap. So a fish that has sought the same point for ``STALL_FRAMES`` frames
+  plans greedily until it gets there (closest approach along whole segments breaks the cycle).
 """
 
 from __future__ import annotations
@@ -26,6 +29,9 @@ from aquarium.pose import POSITION, RY, wrap_angle
 PLANNERS = ("lookahead", "greedy")
 LOOKAHEAD_DEPTH = 3
 LOOKAHEAD_BEAM = 8
+# A lookahead fish still seeking the same point after this many frames (30 s at 30 fps, three
+# times a typical lookahead leg of the benchmark sets, ~300 frames) plans greedily.
+STALL_FRAMES = 900
 
 
 class Steering:
@@ -59,6 +65,7 @@ class Steering:
         # Climbing is much slower than swimming ahead: the best height change per frame.
         self.climb_rate = float(np.max(np.abs(db.end_position[:, 1]) / (db.length - 1)))
         self.climb_rate = max(self.climb_rate, 1e-3 * self.step)
+        self.since = np.full(scheduler.n_fish, scheduler.frame_index)  # frame the target was set
 
     def check_arrivals(self, positions: np.ndarray) -> None:
         """Advance the target of every fish whose G (K, 3) lies within the radius of it."""
@@ -69,6 +76,7 @@ class Steering:
         d = np.linalg.norm(positions[seeking] - self.points[sched.target[seeking]], axis=1)
         arrived = seeking[d <= self.arrive_radius]
         nxt = sched.target[arrived] + 1
+        self.since[arrived] = sched.frame_index
         sched.target[arrived] = np.where(nxt < len(self.points), nxt, -1)
 
     # -------------------------------------------------------------------------------------
@@ -179,4 +187,10 @@ class Steering:
         """Next core segment (n,) for seeking ``fish`` (n,) at a segment end in ``speed_bin``."""
         if self.planner == "greedy":
             return self._greedy(fish, speed_bin)
-        return self._lookahead(fish, speed_bin)
+        chosen = np.empty(len(fish), dtype=np.int64)
+        stalled = self.scheduler.frame_index - self.since[fish] > STALL_FRAMES
+        if stalled.any():
+            chosen[stalled] = self._greedy(fish[stalled], speed_bin[stalled])
+        if not stalled.all():
+            chosen[~stalled] = self._lookahead(fish[~stalled], speed_bin[~stalled])
+        return chosen
