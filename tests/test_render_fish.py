@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from aquarium.body import FishModel
+from aquarium.body.model import fin_detail
 from aquarium.render.appearance import fish_appearance
 from aquarium.render.cameras import OrbitCamera, OrthoCamera
 from aquarium.render.context import RenderTarget
-from aquarium.render.lod import TARGET_EDGE_PX, bin_by_level, choose_levels
+from aquarium.render.lod import RENDER_LEVELS, TARGET_EDGE_PX, bin_by_level, choose_levels
 from aquarium.render.scene import Scene
 from aquarium.views import OrthoView
 
@@ -51,8 +52,13 @@ def flat_looks(n_fish: int, colours: np.ndarray):
 POSE = np.array([0.02, 0.22, -0.01, np.radians(35), np.radians(12), 0.25, -0.2, 0.3, 0.35])
 
 
+# The body model with the renderer's levels: its CPU silhouettes are filled from the very
+# tessellations the renderer draws.
+RENDER_MODEL = FishModel(levels=tuple((a, b, fin_detail(b)) for a, b in RENDER_LEVELS))
+
+
 @pytest.mark.parametrize("view_name", ["top", "front"])
-@pytest.mark.parametrize("level", [0, 1, 3])
+@pytest.mark.parametrize("level", range(len(RENDER_LEVELS)))
 def test_orthographic_fish_covers_the_cpu_silhouette(ctx, scene, view_name, level):
     view = OrthoView(view_name, (360, 240), (POSE[0], POSE[2] if view_name == "top" else POSE[1]),
                      1400.0)
@@ -70,10 +76,10 @@ def test_orthographic_fish_covers_the_cpu_silhouette(ctx, scene, view_name, leve
     finally:
         scene.fish.target_edge_px = TARGET_EDGE_PX
         target.release()
-    expected = scene.fish.model.silhouette(POSE, view, length=0.2, fins=True, level=level) > 0
+    expected = RENDER_MODEL.silhouette(POSE, view, length=0.2, fins=True, level=level) > 0
     assert expected.sum() > 4000  # the fish is big in the image
     assert iou(mask, expected) >= 0.97
-    if level == 1:  # the default silhouette level the extractor matches against
+    if RENDER_LEVELS[level] == (18, 16):  # the default level the extractor matches against
         default = scene.fish.model.silhouette(POSE, view, length=0.2) > 0
         assert iou(mask, default) >= 0.95
 
@@ -188,3 +194,28 @@ def test_culling_drops_fish_outside_the_view(ctx, scene):
     poses[2, 0] = 0.15  # the snout (0.057 m ahead of G) pokes into view
     levels = scene.fish.choose_levels(camera, poses[:, :3], np.full(3, 0.2))
     assert levels[0] >= 0 and levels[1] == -1 and levels[2] >= 0
+
+
+def test_level_choice_by_size_on_screen(ctx, scene):
+    # A fish a quarter of a 1280 x 720 screen long gets the finest level; a 0.05 m fish seen
+    # across the whole tank the coarsest; levels never get finer as fish get smaller.
+    edges = scene.fish.relative_edges
+    assert np.all(np.diff(edges) > 0)
+    lengths_px = np.array([640.0, 400.0, 200.0, 120.0, 50.0, 10.0])
+    levels = choose_levels(lengths_px, edges)
+    assert levels[0] == 0 and levels[-2] == len(edges) - 1
+    assert np.all(np.diff(levels) >= 0)
+    # Every level is used for some size, and each keeps its edges within the target.
+    sizes = np.geomspace(20.0, 1000.0, 400)
+    chosen = choose_levels(sizes, edges)
+    assert set(chosen.tolist()) == set(range(len(edges)))
+    fits = sizes * edges[chosen] <= TARGET_EDGE_PX
+    assert np.all(fits | (chosen == 0))
+
+
+def test_bin_by_level_orders_fish_nearest_first_within_a_level():
+    levels = np.array([1, 0, 1, -1, 1, 0])
+    depth = np.array([3.0, 2.0, 1.0, 0.5, 2.0, 1.0])
+    order, starts = bin_by_level(levels, 2, depth)
+    assert order.tolist() == [5, 1, 2, 4, 0]
+    assert starts.tolist() == [0, 2, 5]

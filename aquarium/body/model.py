@@ -23,6 +23,11 @@ LEVELS = ((30, 32, 0), (18, 16, 1), (9, 10, 2), (8, 6, 3))
 SILHOUETTE_LEVEL = 1
 
 
+def fin_detail(around: int) -> int:
+    """The fin detail (0 fine .. 3 coarse) that suits a body of ``around`` columns."""
+    return 0 if around >= 28 else 1 if around >= 14 else 2 if around >= 8 else 3
+
+
 class FishModel:
     """A fish body of one :class:`FishShape`: control nets, meshes, silhouettes.
 
@@ -30,12 +35,22 @@ class FishModel:
     ----------
     shape : size and profiles; the default is a 0.2 m carp.
     fins : the fin plates; the default is :func:`aquarium.body.fins.carp_fins`.
+    levels : (along, around, fin detail) of each level of detail, finest first; the default
+        is :data:`LEVELS`.
     """
 
-    def __init__(self, shape: FishShape | None = None, fins: tuple[Fin, ...] | None = None):
+    def __init__(
+        self,
+        shape: FishShape | None = None,
+        fins: tuple[Fin, ...] | None = None,
+        levels: tuple[tuple[int, int, int], ...] = LEVELS,
+    ):
         self.shape = shape if shape is not None else FishShape()
         self.net = BodyNet(self.shape)
         self.fins = fins if fins is not None else carp_fins(self.net)
+        self.level_specs = tuple(tuple(int(x) for x in level) for level in levels)
+        if not self.level_specs:
+            raise ValueError("a fish model needs at least one level of detail")
         self._meshes: dict[tuple[int, int, int], FishMesh] = {}
 
     @property
@@ -57,19 +72,18 @@ class FishModel:
     @cached_property
     def levels(self) -> list[FishMesh]:
         """Meshes from finest to coarsest (level of detail)."""
-        return [self._build(*level) for level in LEVELS]
+        return [self._build(*level) for level in self.level_specs]
 
     def mesh(self, level: int = 0) -> FishMesh:
         """The mesh of ``level`` (0 finest .. len(levels) - 1 coarsest)."""
-        if not 0 <= level < len(LEVELS):
-            raise ValueError(f"level must be in 0..{len(LEVELS) - 1}, got {level}")
+        if not 0 <= level < len(self.level_specs):
+            raise ValueError(f"level must be in 0..{len(self.level_specs) - 1}, got {level}")
         return self.levels[level]
 
     def mesh_for(self, along: int, around: int) -> FishMesh:
         """A mesh with ``along`` rows and ``around`` columns on the body; the fins' detail
-        follows ``around``."""
-        detail = 0 if around >= 28 else 1 if around >= 14 else 2 if around >= 8 else 3
-        return self._build(along, around, detail)
+        follows ``around`` (:func:`fin_detail`)."""
+        return self._build(along, around, fin_detail(around))
 
     def _build(self, along: int, around: int, detail: int) -> FishMesh:
         key = (along, around, detail)

@@ -23,7 +23,13 @@ from aquarium.render.appearance import FishAppearance
 from aquarium.render.cameras import Camera
 from aquarium.render.context import translucent_writes
 from aquarium.render.fish_geometry import BODY_FORMAT, FIN_FORMAT, level_geometry
-from aquarium.render.lod import TARGET_EDGE_PX, bin_by_level, choose_levels, relative_edge_lengths
+from aquarium.render.lod import (
+    RENDER_LEVELS,
+    TARGET_EDGE_PX,
+    bin_by_level,
+    choose_levels,
+    relative_edge_lengths,
+)
 from aquarium.render.shaders import create_program
 from aquarium.render.uniforms import FRAME
 
@@ -75,15 +81,21 @@ class FishPass:
     Parameters
     ----------
     ctx : the GL context.
-    model : the body model (its meshes are the levels of detail).
+    model : the body model (it builds the meshes).
     target_edge_px : the level-of-detail target (see :mod:`aquarium.render.lod`).
+    levels : (along, around) of the levels of detail, finest first.
     """
 
     def __init__(
-        self, ctx: moderngl.Context, model: FishModel, target_edge_px: float = TARGET_EDGE_PX
+        self,
+        ctx: moderngl.Context,
+        model: FishModel,
+        target_edge_px: float = TARGET_EDGE_PX,
+        levels: tuple[tuple[int, int], ...] = RENDER_LEVELS,
     ):
         self.ctx = ctx
         self.model = model
+        self.meshes = [model.mesh_for(along, around) for along, around in levels]
         self.target_edge_px = target_edge_px
         self.body_program = create_program(
             ctx, "fish_body.vert", "fish.frag", defines={"RING_POINTS": RING},
@@ -101,7 +113,7 @@ class FishPass:
         self.body_program["u_patterns"] = PATTERNS_UNIT
 
         self.levels: list[_Level] = []
-        for mesh in model.levels:
+        for mesh in self.meshes:
             geometry = level_geometry(mesh)
             self.levels.append(_Level(
                 body_vertices=ctx.buffer(geometry.body_rows.tobytes()),
@@ -115,8 +127,8 @@ class FishPass:
         rest = np.zeros(9)
         rest_net = model.control_nets(rest[None])[0]
         length = model.shape.length
-        self.relative_edges = relative_edge_lengths(model.levels, rest_net, length)
-        finest = model.levels[0].positions(rest_net)
+        self.relative_edges = relative_edge_lengths(self.meshes, rest_net, length)
+        finest = self.meshes[0].positions(rest_net)
         self.relative_radius = BOUND_MARGIN * np.linalg.norm(finest, axis=1).max() / length
 
         self.capacity = 0

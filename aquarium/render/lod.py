@@ -13,6 +13,14 @@ import numpy as np
 from aquarium.body import FishMesh
 
 TARGET_EDGE_PX = 14.0
+# The renderer's levels, (along, around) body tessellations finest first (the fins' detail
+# follows ``around``, :func:`aquarium.body.model.fin_detail`). With the target above: the
+# finest beyond ~270 px of body length (a fish filling a quarter of a 720p screen keeps a
+# smooth outline), 18 x 16 (the body model's silhouette level) from ~185 px, then 12 x 12,
+# 8 x 8 and, below ~90 px, 6 x 6 (a 50 px fish is a few pixels thick). Around is kept a
+# multiple of 4 or 6 so the back, belly and flanks (v = 0, 1/4, 1/2, 3/4) are vertices where
+# the outline seen from the side or from above passes.
+RENDER_LEVELS = ((30, 32), (18, 16), (12, 12), (8, 8), (6, 6))
 
 
 def relative_edge_lengths(
