@@ -137,4 +137,4 @@ def test_module_paths_do_not_depend_on_the_working_directory():
     # The shaders are package data: found relative to the package, wherever we run from.
     import aquarium.render.shaders as shaders
 
-    assert Path(shaders.__file__).parent.parent.joinpath("shaders", "fish.vert").is_file()
+    assert Path(shaders.__file__).parent.parent.joinpath("shaders", "fish_body.vert").is_file()
