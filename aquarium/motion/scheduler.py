@@ -7,13 +7,16 @@ that its first pose coincides with the previous segment's last pose (paper 4.2.1
 fish's body length over the library's (retargeting). The shared boundary pose is shown once: the
 next segment starts from its second frame.
 
-At a segment end a fish picks its next segment among the graph successors that pass the tank
-rule (:mod:`aquarium.motion.scheduler_tank`: safe, and ending in a recoverable state, tested by
-one lookup per candidate in a per (segment, heading sector) table): at random (paper 4.2.2, by
-rejection sampling, which is uniform over the allowed ones), or, while it seeks a control point,
-by the steering planner (:mod:`aquarium.motion.steering`). Only fish at a segment end do
-selection work, all of them together in arrays; the per-frame work for every fish is one row
-gather from the packed poses and its placement, written into preallocated buffers.
+At a segment end a fish picks its next *move*, a graph successor placed as captured or mirrored
+vertically (climb <-> dive, :mod:`aquarium.motion.scheduler_database`), among those that pass
+the tank rule (:mod:`aquarium.motion.scheduler_tank`: safe, and ending in a recoverable state,
+tested by one lookup per candidate in a per (segment, heading sector) table): at random (paper
+4.2.2, by rejection sampling, which is uniform over the successors with an allowed move; of a
+successor's two moves the one whose first pitch continues the current pitch is preferred), or,
+while it seeks a control point, by the steering planner (:mod:`aquarium.motion.steering`). Only
+fish at a segment end do selection work, all of them together in arrays; the per-frame work for
+every fish is one row gather from the packed poses and its placement, written into preallocated
+buffers.
 """
 
 from __future__ import annotations
@@ -23,20 +26,23 @@ import numpy as np
 from aquarium.errors import AquariumError
 from aquarium.motion.graph import SegmentGraph, build_graph
 from aquarium.motion.library import SegmentLibrary
-from aquarium.motion.scheduler_database import SegmentDatabase, build_database
+from aquarium.motion.scheduler_database import (
+    SegmentDatabase,
+    build_database,
+    move_flip,
+    move_segment,
+)
+from aquarium.motion.scheduler_recovery import build_paths, find_orbits, recovery_move
 from aquarium.motion.scheduler_tank import (
     box_room,
-    build_paths,
-    build_recovery,
     end_state,
     heading_sector,
     move_allowed,
-    recovery_segment,
+    move_table,
     rotate_y,
     sector_bounds,
-    successor_table,
 )
-from aquarium.pose import GX, GY, GZ, POSITION, RY
+from aquarium.pose import GX, GY, GZ, POSITION, RY, RZ
 from aquarium.tank import DEFAULT_TANK, Tank
 
 # G keeps this many body lengths off the glass, so the head stays in the water too.
@@ -45,6 +51,8 @@ WALL_MARGIN_BODY_LENGTHS = 0.3
 # allowed about one time in three in the benchmark's crowded tank, so 6 leave ~1 fish in 10).
 REJECTION_DRAWS = 6
 START_TRIES = 200
+# Pitches (rad) closer to zero than this have no sign worth continuing: either move will do.
+PITCH_TIE_RAD = np.radians(0.5)
 
 
 class Scheduler:
@@ -77,7 +85,7 @@ class Scheduler:
     ):
         self.graph = source if isinstance(source, SegmentGraph) else build_graph(source)
         self.database: SegmentDatabase = build_database(self.graph)
-        self.successors = successor_table(self.database)
+        self.successors = move_table(self.database)
         self.tank = tank
         self.rng = np.random.default_rng(seed)
         k = int(n_fish)
@@ -93,10 +101,18 @@ class Scheduler:
                 f"tank {tank.width}x{tank.height}x{tank.depth} m is too small for fish of body "
                 f"length {self.body_length.max():g} m"
             )
-        # Orbits must fit the tank's inner horizontal box for the largest fish.
-        room = np.min((self.upper - self.lower)[:, [0, 2]], axis=1) / (2 * self.scale)
-        self.recovery = build_recovery(db, max_radius=float(room.min()))
-        self.paths = build_paths(db, self.recovery)
+        # Orbits must fit the tank's inner box for the largest fish.
+        room = (self.upper - self.lower) / self.scale[:, None]
+        self.orbits = find_orbits(
+            db, max_radius=float(room[:, [0, 2]].min() / 2), max_height=float(room[:, 1].min())
+        )
+        if not len(self.orbits.first):
+            raise AquariumError(
+                f"no cycle of the segment library turns tightly enough to circle inside the tank "
+                f"{tank.width}x{tank.height}x{tank.depth} m (needed to keep fish inside it for "
+                "ever); use a larger tank, smaller fish or a library with more turns"
+            )
+        self.paths = build_paths(db, self.orbits)
         self.bounds = sector_bounds(db, self.paths)
         self.frame_index = 0
         # Selections where no option passed the table test and a recovery path was taken.
@@ -105,6 +121,9 @@ class Scheduler:
         self.fallbacks = 0
 
         self.segment = np.zeros(k, dtype=np.int64)
+        # +1 where the current segment is placed as captured, -1 where mirrored vertically.
+        self.flip = np.ones(k)
+        self._y_scale = np.ones(k)  # scale * flip, the factor on local heights
         self.frame = np.zeros(k, dtype=np.int64)
         self.origin = np.zeros((k, 3))
         self.heading = np.zeros(k)
@@ -181,34 +200,40 @@ class Scheduler:
             self.heading[ending] = heading
             self.cos[ending] = np.cos(heading)
             self.sin[ending] = np.sin(heading)
-            chosen = self._choose(ending, db.end_bin[self.segment[ending]])
+            chosen = self._choose(ending, db.end_bin[self.segment[ending]])  # moves
             self._enter(ending, chosen, first_frame=1)
         self.frame_index += 1
         self._update_pose()
         self._check_arrivals()
         return self._poses
 
+    @property
+    def moves(self) -> np.ndarray:
+        """(K,) the moves the fish are in: ``2 * segment + mirrored``."""
+        return 2 * self.segment + (self.flip < 0)
+
     def allowed(
-        self, fish: np.ndarray, start: np.ndarray, heading: np.ndarray, segment: np.ndarray
+        self, fish: np.ndarray, start: np.ndarray, heading: np.ndarray, move: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The tank rule for (n,) moves of ``fish`` from explicit start states (G (n, 3) m,
-        heading (n,) rad): the segment is safe and ends in a recoverable state (see
+        heading (n,) rad): the move is safe and ends in a recoverable state (see
         :mod:`aquarium.motion.scheduler_tank`).
 
         Returns ok (n,) bool, end G (n, 3) and end heading (n,).
         """
         scale = self.scale[fish]
         room = box_room(self.lower[fish], self.upper[fish], start)
-        ok = move_allowed(self.bounds, room, scale, heading_sector(heading), segment)
-        end, end_heading = end_state(self.database, start, heading, segment, scale)
+        ok = move_allowed(self.bounds, room, scale, heading_sector(heading), move)
+        end, end_heading = end_state(self.database, start, heading, move, scale)
         return ok, end, end_heading
 
     # ---------------------------------------------------------------------------------------
     # internals
 
     def _update_pose(self) -> None:
-        """Place every fish's current local pose: ``G = origin + scale R_y(heading) p`` and
-        ``ry = heading + ry_local``; the other angles are taken as they are."""
+        """Place every fish's current local pose: ``G = origin + scale R_y(heading) F p`` with
+        F = diag(1, flip, 1), ``ry = heading + ry_local``, ``rz = flip rz_local``; the bends are
+        taken as they are."""
         poses = self._pose_buffers[self.frame_index % 2]
         # One gather of whole rows into the output buffer, then the placement in place with
         # (K,) scratch rows: no (K, 9) temporaries, and each placed column is written once.
@@ -227,8 +252,9 @@ class Scheduler:
         np.add(a, self.origin[:, 0], out=x)
         c *= self.scale
         np.add(c, self.origin[:, 2], out=z)
-        np.multiply(y, self.scale, out=a)
+        np.multiply(y, self._y_scale, out=a)
         np.add(a, self.origin[:, 1], out=y)
+        poses[:, RZ] *= self.flip
         # ry - 2 pi floor((ry + pi) / 2 pi) wraps into [-pi, pi) like wrap_angle, but floor is
         # several times cheaper than numpy's float remainder.
         np.add(ry, self.heading, out=c)
@@ -243,23 +269,26 @@ class Scheduler:
         if self.steering is not None:
             self.steering.check_arrivals(self._poses[:, POSITION])
 
-    def _enter(self, fish: np.ndarray, chosen: np.ndarray, first_frame: int) -> None:
-        """Start segments ``chosen`` (n,) for ``fish`` (n,) at their placement (origin,
-        heading, cos, sin already set), shown from ``first_frame``."""
+    def _enter(self, fish: np.ndarray, move: np.ndarray, first_frame: int) -> None:
+        """Start moves ``move`` (n,) for ``fish`` (n,) at their placement (origin, heading,
+        cos, sin already set), shown from ``first_frame``."""
         db = self.database
+        chosen = move_segment(move)
         self.segment[fish] = chosen
+        self.flip[fish] = move_flip(move)
+        self._y_scale[fish] = self.scale[fish] * self.flip[fish]
         self.frame[fish] = first_frame
         self._row[fish] = db.offset[chosen] + first_frame
         self._end_row[fish] = db.offset[chosen] + db.length[chosen]
         end, end_heading = end_state(
-            self.database, self.origin[fish], self.heading[fish], chosen, self.scale[fish],
+            self.database, self.origin[fish], self.heading[fish], move, self.scale[fish],
             self.cos[fish], self.sin[fish],
         )
         self.next_origin[fish] = end
         self.next_heading[fish] = end_heading
 
     def _choose(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
-        """Next core segment (n,) for ``fish`` (n,) at a segment end in ``speed_bin`` (n,)."""
+        """Next move (n,) for ``fish`` (n,) at a segment end in ``speed_bin`` (n,)."""
         chosen = np.full(len(fish), -1, dtype=np.int64)
         steered = self.target[fish] >= 0
         if steered.any():
@@ -270,19 +299,24 @@ class Scheduler:
         return chosen
 
     def _candidates_allowed(self, fish: np.ndarray, candidates: np.ndarray) -> np.ndarray:
-        """The tank rule (n, W) bool for candidate segments (n, W) of ``fish`` (n,) at their
+        """The tank rule (n, W) bool for candidate moves (n, W) of ``fish`` (n,) at their
         segment end (the placement in origin and heading)."""
         room = box_room(self.lower[fish], self.upper[fish], self.origin[fish])
         sector = heading_sector(self.heading[fish])
         return move_allowed(self.bounds, room, self.scale[fish], sector, candidates)
 
-    def _choose_random(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
-        """A uniform random allowed successor (n,) for each of ``fish`` (n,) in ``speed_bin``.
+    def _choose_random(
+        self, fish: np.ndarray, speed_bin: np.ndarray, pitch: np.ndarray | None = None
+    ) -> np.ndarray:
+        """A random allowed move (n,) for each of ``fish`` (n,) in ``speed_bin``.
 
-        Rejection sampling with all rounds in one batch: ``REJECTION_DRAWS`` uniform picks per
-        fish are tested together and the first allowed one is taken, which is uniform over the
-        allowed successors (as round-by-round rejection is) at the cost of one table test
-        instead of one per round. Fish whose picks all fail go through all their successors.
+        Each successor is drawn as its *preferred* move: the one whose first pitch continues
+        the sign of ``pitch`` (n,) rad (default the last pose's), or a coin toss when either
+        pitch is near zero. Rejection sampling with all rounds in one batch:
+        ``REJECTION_DRAWS`` uniform picks per fish are tested together and the first allowed
+        one is taken, which is uniform over the successors whose preferred move is allowed (as
+        round-by-round rejection is) at the cost of one table test instead of one per round.
+        Fish whose picks all fail take a uniform random allowed move among all their moves.
         """
         db = self.database
         n = len(fish)
@@ -290,10 +324,20 @@ class Scheduler:
         counts = db.bin_start[speed_bin + 1][:, None] - first_member
         # floor(u count) with u uniform in [0, 1) is uniform over 0..count-1 (and < count
         # in floating point); it is several times cheaper than rng.integers with array bounds.
-        draw = (self.rng.random((n, REJECTION_DRAWS)) * counts).astype(np.int64)
-        picks = db.members[first_member + draw]  # (n, REJECTION_DRAWS)
-        ok = self._candidates_allowed(fish, picks)
-        chosen = picks[np.arange(n), ok.argmax(axis=1)]
+        u = self.rng.random((n, 2 * REJECTION_DRAWS))
+        draw = (u[:, :REJECTION_DRAWS] * counts).astype(np.int64)
+        picks = db.members[first_member + draw]  # (n, REJECTION_DRAWS) segments
+        # Mirror a pick when that continues the sign of the current pitch (the last pose shown,
+        # as placed); when either pitch is near zero, mirror at random (a coin from u).
+        if pitch is None:
+            pitch = self.flip[fish] * db.end_pitch[self.segment[fish]]
+        pitch = pitch[:, None]
+        begin = db.begin_pitch[picks]
+        tie = np.minimum(np.abs(pitch), np.abs(begin)) < PITCH_TIE_RAD
+        mirror = np.where(tie, u[:, REJECTION_DRAWS:] < 0.5, pitch * begin < 0)
+        moves = 2 * picks + mirror
+        ok = self._candidates_allowed(fish, moves)
+        chosen = moves[np.arange(n), ok.argmax(axis=1)]
         rest = np.flatnonzero(~ok.any(axis=1))
         if len(rest):
             options, allowed = self.options(fish[rest], speed_bin[rest])
@@ -301,7 +345,7 @@ class Scheduler:
         return chosen
 
     def options(self, fish: np.ndarray, speed_bin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """All successors (n, W) of fish at a segment end (padded -1) and the tank rule."""
+        """All moves (n, W) of fish at a segment end (padded -1) and the tank rule."""
         options = self.successors[speed_bin]
         ok = self._candidates_allowed(fish, np.where(options >= 0, options, 0))
         return options, ok & (options >= 0)
@@ -322,11 +366,11 @@ class Scheduler:
     ) -> np.ndarray:
         """No option passes the table test (it is conservative, so a state recoverable by a
         narrow margin can get here). A fish that got here by the rule is in a recoverable state:
-        the first segment of a recovery path that fits, checked exactly, is safe and keeps it
+        the first move of a recovery path that fits, checked exactly, is safe and keeps it
         recoverable (the provable fallback). Only a state the rule never produces (no path
         fits) takes the option whose footprint keeps G deepest inside the tank on this segment;
         ``fallbacks`` counts those."""
-        chosen = recovery_segment(
+        chosen = recovery_move(
             self.paths, self.lower[fish], self.upper[fish], self.origin[fish],
             self.heading[fish], speed_bin, self.scale[fish],
         )
@@ -338,13 +382,17 @@ class Scheduler:
         return chosen
 
     def _deepest(self, fish: np.ndarray, options: np.ndarray) -> np.ndarray:
-        """The option (n,) among ``options`` (n, W) whose footprint, placed exactly, keeps the
-        most clearance to the allowed box."""
+        """The option (n,) among the moves ``options`` (n, W) whose footprint, placed exactly,
+        keeps the most clearance to the allowed box."""
         db = self.database
         n, width = options.shape
         rows = np.repeat(fish, width)
-        seg = np.where(options >= 0, options, 0).reshape(-1)
-        placed = rotate_y(db.footprint[seg], self.cos[rows, None], self.sin[rows, None])
+        move = np.where(options >= 0, options, 0).reshape(-1)
+        seg = move_segment(move)
+        local = db.footprint[seg] * np.stack(
+            [np.ones(len(move)), move_flip(move), np.ones(len(move))], axis=-1
+        )[:, None, :]
+        placed = rotate_y(local, self.cos[rows, None], self.sin[rows, None])
         g = self.origin[rows, None, :] + self.scale[rows, None, None] * placed  # (n W, S, 3)
         clearance = np.minimum(
             (g - self.lower[rows, None, :]).min(axis=(1, 2)),
@@ -379,12 +427,13 @@ class Scheduler:
             self.sin[pending] = np.sin(self.heading[pending])
             speed_bin = has_start[self.rng.integers(0, len(has_start), n)]
             # A recoverable start always has a choice (an allowed one or a recovery path).
-            found = recovery_segment(
+            found = recovery_move(
                 self.paths, self.lower[pending], self.upper[pending], self.origin[pending],
                 self.heading[pending], speed_bin, self.scale[pending],
             ) >= 0
             if found.any():
-                pick = self._choose_random(pending[found], speed_bin[found])
+                # No pose before the first: no pitch to continue.
+                pick = self._choose_random(pending[found], speed_bin[found], np.zeros(found.sum()))
                 self._enter(pending[found], pick, first_frame=0)
             pending = pending[~found]
             if not len(pending):

@@ -1,10 +1,21 @@
-"""The scheduler's segment database: the core segments packed as struct-of-arrays.
+"""The scheduler's segment database: the core segments packed as struct-of-arrays, and *moves*.
 
 As in a motion-matching database, every kept segment is a slice of one ``(total_frames, 9)``
 pose array (``offset``, ``length``), and everything selection needs per segment is precomputed
 in arrays indexed by core position: where it ends, how it turns, which speed bins it joins, and a
 conservative footprint (a subsample of its G positions plus the radius that covers the frames in
 between) for the tank test.
+
+A *move* is a core segment placed either as captured or mirrored vertically (product decision):
+the mirrored segment has its G height change and its pitch negated (``y -> -y``, ``rz -> -rz``),
+so a climb becomes the matching dive. Its horizontal path, heading, bends and speeds are those
+of the captured segment, so it joins the graph exactly as the segment does (the speed-bin rule
+is about horizontal speed). Why: in captured motion nearly every segment changes depth a little,
+so no chain of segments repeats at a constant height; with mirroring, a chain followed by its
+mirror image returns exactly to the height it started from, which is what lets the tank rule
+prove that a fish can circle for ever (:mod:`aquarium.motion.scheduler_recovery`), and it doubles
+the vertical choices the random walk and steering have. Moves are encoded as integers
+``2 * segment + mirrored`` (see :func:`move_segment`, :func:`move_flip`).
 """
 
 from __future__ import annotations
@@ -14,16 +25,31 @@ from dataclasses import dataclass
 import numpy as np
 
 from aquarium.motion.graph import SegmentGraph
-from aquarium.pose import POSITION, RY
+from aquarium.pose import GY, POSITION, RY, RZ
 
 # Every this many frames one G position goes into a segment's footprint (and always the last).
 FOOTPRINT_STRIDE = 3
 
 
+def move_segment(move: np.ndarray) -> np.ndarray:
+    """Core segment (...,) int64 of moves (...,) ``2 * segment + mirrored``."""
+    return move >> 1
+
+
+def move_mirrored(move: np.ndarray) -> np.ndarray:
+    """(...,) bool: the move places its segment mirrored vertically."""
+    return (move & 1).astype(bool)
+
+
+def move_flip(move: np.ndarray) -> np.ndarray:
+    """(...,) float64, +1 for a captured move, -1 for a mirrored one (the factor on y and rz)."""
+    return 1.0 - 2.0 * (move & 1)
+
+
 @dataclass
 class SegmentDatabase:
     """Packed core segments. All positions are local (first pose at the origin, heading 0) and
-    in library units (metres at the library's body length).
+    in library units (metres at the library's body length), as captured (not mirrored).
 
     Attributes
     ----------
@@ -34,6 +60,10 @@ class SegmentDatabase:
     bin_start, members : the graph's successor lists per begin bin (see SegmentGraph).
     end_position : (C, 3) float64, G at the last frame (m).
     end_heading : (C,) float64, ry at the last frame (rad), unwrapped.
+    begin_pitch, end_pitch : (C,) float64, rz at the first and last frame (rad).
+    y_low, y_high : (C,) float64, lowest and highest G height over the segment's frames (m).
+    reach : (C,) float64, largest horizontal distance of any frame's G from the start (m).
+    track : (C, L, 3) float64, G at every frame, padded by repeating the last frame (m).
     footprint : (C, S, 3) float64, G at frames 0, STRIDE, 2 STRIDE, ..., last (padded by
         repeating the last position).
     footprint_radius : (C,) float64, every frame's G lies within this distance of a footprint
@@ -53,6 +83,12 @@ class SegmentDatabase:
     members: np.ndarray
     end_position: np.ndarray
     end_heading: np.ndarray
+    begin_pitch: np.ndarray
+    end_pitch: np.ndarray
+    y_low: np.ndarray
+    y_high: np.ndarray
+    reach: np.ndarray
+    track: np.ndarray
     footprint: np.ndarray
     footprint_radius: np.ndarray
     max_step: float
@@ -63,6 +99,10 @@ class SegmentDatabase:
     def n_segments(self) -> int:
         return len(self.offset)
 
+    @property
+    def n_bins(self) -> int:
+        return len(self.bin_start) - 1
+
     def segment_poses(self, c: int) -> np.ndarray:
         """(length[c], 9) local poses of core segment ``c``."""
         return self.poses[self.offset[c] : self.offset[c] + self.length[c]]
@@ -71,6 +111,12 @@ class SegmentDatabase:
         """(n,) number of segments that may follow each core segment in ``c`` (n,)."""
         b = self.end_bin[c]
         return self.bin_start[b + 1] - self.bin_start[b]
+
+    def move_end_position(self, move: np.ndarray) -> np.ndarray:
+        """(..., 3) local G at the last frame of moves (...,) (y negated when mirrored)."""
+        end = self.end_position[move_segment(move)]
+        end[..., 1] *= move_flip(move)
+        return end
 
 
 def _footprint(positions: np.ndarray, stride: int) -> tuple[np.ndarray, float]:
@@ -95,6 +141,7 @@ def build_database(graph: SegmentGraph, stride: int = FOOTPRINT_STRIDE) -> Segme
     footprint = np.stack(
         [np.concatenate([s, np.repeat(s[-1:], width - len(s), 0)]) for s in samples]
     )
+    frames = np.minimum(np.arange(length.max())[None, :], length[:, None] - 1)  # (C, L)
     steps = np.concatenate([np.linalg.norm(np.diff(p[:, POSITION], axis=0), axis=1) for p in poses])
     return SegmentDatabase(
         poses=packed,
@@ -108,6 +155,12 @@ def build_database(graph: SegmentGraph, stride: int = FOOTPRINT_STRIDE) -> Segme
         members=graph.members.copy(),
         end_position=np.stack([p[-1, POSITION] for p in poses]),
         end_heading=np.array([p[-1, RY] for p in poses]),
+        begin_pitch=np.array([p[0, RZ] for p in poses]),
+        end_pitch=np.array([p[-1, RZ] for p in poses]),
+        y_low=np.array([p[:, GY].min() for p in poses]),
+        y_high=np.array([p[:, GY].max() for p in poses]),
+        reach=np.array([np.hypot(p[:, 0], p[:, 2]).max() for p in poses]),
+        track=packed[offset[:, None] + frames][..., POSITION],
         footprint=footprint,
         footprint_radius=np.array(radius),
         max_step=float(steps.max()),

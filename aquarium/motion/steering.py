@@ -2,7 +2,8 @@
 
 Each fish seeks its current target; when G comes within ``arrive_radius`` of it at ANY frame the
 target moves to the next point, and to -1 once all are reached. At a segment end a seeking fish
-chooses among the successors the tank rule allows (never an unsafe one):
+chooses among the moves (successors, as captured or mirrored vertically) the tank rule allows
+(never an unsafe one):
 
 - ``greedy``: the segment that brings G closest to the target anywhere along it (the paper's
   "closest position"; measuring the whole segment, not only its end, keeps a fish from
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from aquarium.motion.scheduler_database import move_flip, move_segment
 from aquarium.motion.scheduler_tank import rotate_y
 from aquarium.pose import POSITION, RY, wrap_angle
 
@@ -81,13 +83,18 @@ class Steering:
 
     # -------------------------------------------------------------------------------------
 
-    def _evaluate(self, fish, start, heading, segment, elapsed):
-        """Score (n,) and arrival frame (n,) (-1 if none) of segments placed at start states."""
+    def _evaluate(self, fish, start, heading, move, elapsed):
+        """Distances, times and arrivals along moves (n,) placed at start states (n, 3), (n,):
+        d (n, L) to the target, frame times t (n, L), valid (n, L), arrived (n,), first
+        arrival frame (n,) (-1 if none), heading per frame (n, L), to_target (n, L, 3)."""
         sched = self.scheduler
         scale = sched.scale[fish]
         target = self.points[sched.target[fish]]
+        segment = move_segment(move)
+        local = self.track[segment]
+        local[..., 1] *= move_flip(move)[:, None]  # fancy indexing made a copy
         cos, sin = np.cos(heading)[:, None], np.sin(heading)[:, None]
-        g = start[:, None, :] + scale[:, None, None] * rotate_y(self.track[segment], cos, sin)
+        g = start[:, None, :] + scale[:, None, None] * rotate_y(local, cos, sin)
         to_target = target[:, None, :] - g
         d = np.linalg.norm(to_target, axis=-1)  # (n, L)
         t = elapsed[:, None] + np.arange(g.shape[1])[None, :]
@@ -103,9 +110,9 @@ class Steering:
         n, width = options.shape
         rows = np.repeat(np.arange(n), width)
         f = fish[rows]
-        seg = np.where(options >= 0, options, 0).reshape(-1)
+        move = np.where(options >= 0, options, 0).reshape(-1)
         d, t, valid, arrived, first, _, _ = self._evaluate(
-            f, sched.origin[f], sched.heading[f], seg, np.zeros(len(f))
+            f, sched.origin[f], sched.heading[f], move, np.zeros(len(f))
         )
         closest = np.where(valid, d, np.inf).min(axis=1)
         # Arriving beats not arriving, and earlier arrival beats later.
@@ -123,7 +130,7 @@ class Steering:
         db = sched.database
         scale_step = self.step * sched.scale
         n = len(fish)
-        # Beam entries: owner (row into fish), first segment, state, elapsed frames, best score.
+        # Beam entries: owner (row into fish), first move, state, elapsed frames, best score.
         owner = np.arange(n)
         first_seg = np.full(n, -1, dtype=np.int64)
         start, heading = sched.origin[fish].copy(), sched.heading[fish].copy()
@@ -134,7 +141,7 @@ class Steering:
             options = sched.successors[bins]
             width = options.shape[1]
             rows = np.repeat(np.arange(len(owner)), width)
-            seg = options.reshape(-1)
+            seg = options.reshape(-1)  # moves
             keep = seg >= 0
             rows, seg = rows[keep], seg[keep]
             f = fish[owner[rows]]
@@ -147,13 +154,20 @@ class Steering:
             )
             bearing = np.abs(wrap_angle(np.arctan2(-to_target[..., 2], to_target[..., 0]) - ry))
             # Estimated arrival from the chain's end (padding repeats the last frame).
-            end_t = elapsed[rows] + db.length[seg] - 1
+            end_t = elapsed[rows] + db.length[move_segment(seg)] - 1
             ahead = np.hypot(to_target[:, -1, 0], to_target[:, -1, 2]) / scale_step[f]
             climb = np.abs(to_target[:, -1, 1]) / (self.climb_rate * sched.scale[f])
             eta = end_t + np.maximum(ahead + bearing[:, -1] / self.turn_rate, climb)
             t_arrive = elapsed[rows] + first
             score = np.where(arrived, t_arrive, eta)
             chain_first = np.where(level == 0, seg, first_seg[rows])
+            # A segment's two moves (captured, mirrored) keep only the better one, so that near
+            # twins (a segment that barely climbs) do not crowd the beam.
+            twin = rows * db.n_segments + move_segment(seg)
+            order = np.lexsort((score, twin))
+            keep = order[np.r_[True, twin[order][1:] != twin[order][:-1]]]
+            rows, seg, end, end_heading = rows[keep], seg[keep], end[keep], end_heading[keep]
+            arrived, score, chain_first = arrived[keep], score[keep], chain_first[keep]
             own = owner[rows]
             # Best finished or estimated chain per fish so far.
             order = np.lexsort((score, own))
@@ -172,8 +186,8 @@ class Steering:
             owner = own[order]
             first_seg = chain_first[order]
             start, heading = end[order], end_heading[order]
-            bins = db.end_bin[seg[order]]
-            elapsed = elapsed[rows[order]] + db.length[seg[order]] - 1
+            bins = db.end_bin[move_segment(seg[order])]
+            elapsed = elapsed[rows[order]] + db.length[move_segment(seg[order])] - 1
             if not len(order):
                 break
         missing = best_first < 0
@@ -184,7 +198,7 @@ class Steering:
         return best_first
 
     def choose(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
-        """Next core segment (n,) for seeking ``fish`` (n,) at a segment end in ``speed_bin``."""
+        """Next move (n,) for seeking ``fish`` (n,) at a segment end in ``speed_bin``."""
         if self.planner == "greedy":
             return self._greedy(fish, speed_bin)
         chosen = np.empty(len(fish), dtype=np.int64)

@@ -1,0 +1,453 @@
+"""Recovery: manoeuvres a fish can repeat for ever inside a bounded region, and the paths to them.
+
+The tank rule (:mod:`aquarium.motion.scheduler_tank`) lets a fish take a segment only if it ends
+in a state from which a *recovery path* fits inside the tank. A recovery path ends in an *orbit*
+that a fish can repeat for ever without leaving a region known in advance.
+
+Orbits are short cycles of the segment graph, one to ``MAX_CYCLE_LENGTH`` segments
+``c_0 -> c_1 -> ... -> c_{n-1} -> c_0`` (each joint obeys the speed-bin rule). In captured motion
+a single segment rarely follows itself: turns start slow and end fast (the tail beats
+accelerate), glides start fast and end slow, so the cycles are turn -> glide -> turn ...; hence
+cycles, not single segments.
+
+Horizontally, one lap of a cycle is a rigid motion of the plane: a rotation by the summed
+heading change Theta about a fixed point (the centre) whenever Theta is not 0 mod 2 pi (we ask
+``|wrap(Theta)| >= MIN_ORBIT_TURN_RAD``). Every lap is the first lap rotated about that centre,
+so every frame of every lap, for ever, lies in the disc around the centre whose radius is the
+largest distance of a first-lap frame from it. (Theta near pi, a U-turn and a glide, is fine:
+the laps alternate between two mirror-image positions.)
+
+Vertically, captured segments climb or dive a little, so a lap changes the height by some A that
+is almost never exactly 0, and repeating it would drift for ever. So the laps alternate between
+the captured segments and their vertical mirror images (moves, see
+:mod:`aquarium.motion.scheduler_database`): lap 2 undoes the height change of lap 1 exactly, and
+the height sequence is periodic with period two laps. The horizontal path is the same for both
+kinds of lap, so the disc still holds. The heights ever visited, from a start at any segment of
+the cycle, are those of the next two laps: a band known in advance. (The alternative, accepting
+cycles whose |A| is below a tolerance, cannot prove "for ever": n laps drift by n A.)
+
+A cycle of n segments gives n *phases*, the same orbit entered at each of its segments; each
+phase is a recovery path of the bin its first segment begins in, in two *parities* (its first
+lap captured, or mirrored: the mirror image, band negated). The rest of a phase after its first
+segment is the next phase (parity kept, or flipped when the lap wraps), whose disc is the same
+set and whose band lies inside the same world heights, so it fits wherever the phase fitted.
+Bins where no kept cycle starts reach one through *steps*: a segment to a bin closer to an orbit,
+followed by a path of that bin (in both mirror images). Every kept set of paths is therefore
+closed under taking the tail and under mirroring, which the tank rule's induction and its
+mirrored-move test rely on.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+from aquarium.motion.scheduler_database import SegmentDatabase
+from aquarium.motion.scheduler_tank import rotate_y
+from aquarium.pose import wrap_angle
+
+# A lap must turn by at least this much: a smaller turn circles too wide to help.
+MIN_ORBIT_TURN_RAD = np.radians(10.0)
+# Cycles of up to this many segments are tried (turn + glide needs 2; 3 covers a bin cycle such
+# as slow -> cruising -> fast -> slow).
+MAX_CYCLE_LENGTH = 3
+# Segments per (begin bin, end bin) pair tried in cycles of 2 or more (a third each of left
+# turns, right turns and straight segments, the most promising first, see _shortlist) ...
+CYCLE_CANDIDATES = 24
+# ... fewer when a cycle length would give more candidate cycles than this.
+CYCLE_BUDGET = 20_000
+# A segment turning less than this (rad) counts as straight when shortlisting.
+STRAIGHT_RAD = np.radians(5.0)
+# Orbit phases kept per speed bin and turning side (left / right): with both parities, at most
+# 2 * 2 * ORBITS_PER_SIDE recovery paths per bin.
+ORBITS_PER_SIDE = 2
+# Recovery paths kept per speed bin (the union over them decides "recoverable"); more paths
+# allow more moves near the glass, each costs one box per (segment, sector) in the move table.
+MAX_PATHS = 8
+
+
+@dataclass
+class Orbits:
+    """The kept recovery cycles, one row per phase, for parity +1 (the phase's first lap as
+    captured); parity -1 is the mirror image, with the band ``[-high, -low]``.
+
+    Attributes
+    ----------
+    cycles : the kept cycles, tuples of core segment positions, best first.
+    first : (Q,) int64, the core segment each phase starts with.
+    begin_bin : (Q,) int64, the speed bin it begins in.
+    centre : (Q, 3) float64, the orbit's centre relative to the phase's start (local frame of
+        its first segment, library units, m; y = 0).
+    radius : (Q,) float64, horizontal radius around the centre holding every frame for ever (m).
+    low, high : (Q,) float64, lowest and highest G height for ever, relative to the start (m).
+    turn : (Q,) float64, the heading change of one lap, wrapped (rad; positive: left).
+    side : (Q,) int64, 0 where the centre lies to the left of the start heading, 1 right.
+    cycle : (Q,) int64, index into ``cycles``; phase : (Q,) int64, position in the cycle.
+    """
+
+    cycles: list[tuple[int, ...]]
+    first: np.ndarray
+    begin_bin: np.ndarray
+    centre: np.ndarray
+    radius: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    turn: np.ndarray
+    side: np.ndarray
+    cycle: np.ndarray
+    phase: np.ndarray
+
+
+@dataclass
+class _Geometry:
+    """One lap of N cycles of n segments, in the frame of the start of segment 0 (m, rad).
+
+    start_xz : (N, n + 1, 2) horizontal start of each segment (and the lap's end);
+    start_heading : (N, n + 1); turn : (N,) wrapped lap heading change; centre : (N, 2) fixed
+    point (valid where ``|turn| >= MIN_ORBIT_TURN_RAD``); radius : (N,); heights of the 3 n
+    segments from segment 0 with parity +1: start_y (N, 3 n + 1), low_y, high_y (N, 3 n).
+    """
+
+    start_xz: np.ndarray
+    start_heading: np.ndarray
+    turn: np.ndarray
+    centre: np.ndarray
+    radius: np.ndarray
+    start_y: np.ndarray
+    low_y: np.ndarray
+    high_y: np.ndarray
+
+    def phase_centre(self, phase: int) -> np.ndarray:
+        """(N, 2) the centre (x, z) seen from the start of ``phase``: R_y(-h) (q - o)."""
+        h = self.start_heading[:, phase]
+        rel = self.centre - self.start_xz[:, phase]
+        co, si = np.cos(h), np.sin(h)
+        return np.stack([co * rel[:, 0] - si * rel[:, 1], co * rel[:, 1] + si * rel[:, 0]], -1)
+
+    def band(self, phase: int) -> tuple[np.ndarray, np.ndarray]:
+        """(N,) lowest and highest height for ever from ``phase`` (parity +1), relative to its
+        start. The height sequence has period two laps (2 n segments) and the start is inside
+        the first lap, so the window of 2 n segments from the phase holds every height."""
+        n = self.low_y.shape[1] // 3
+        window = slice(phase, phase + 2 * n)
+        y0 = self.start_y[:, phase]
+        return self.low_y[:, window].min(axis=1) - y0, self.high_y[:, window].max(axis=1) - y0
+
+
+def _cycle_geometry(db: SegmentDatabase, cycles: np.ndarray) -> _Geometry:
+    """Lap geometry of ``cycles`` (N, n) core positions (see :class:`_Geometry`)."""
+    count, n = cycles.shape
+    xz = np.zeros((count, n + 1, 2))
+    heading = np.zeros((count, n + 1))
+    for k in range(n):
+        seg = cycles[:, k]
+        co, si = np.cos(heading[:, k]), np.sin(heading[:, k])
+        ex, ez = db.end_position[seg, 0], db.end_position[seg, 2]
+        xz[:, k + 1, 0] = xz[:, k, 0] + co * ex + si * ez
+        xz[:, k + 1, 1] = xz[:, k, 1] + co * ez - si * ex
+        heading[:, k + 1] = heading[:, k] + db.end_heading[seg]
+    turn = wrap_angle(heading[:, n])
+    # Fixed point q = d + R q of the lap p -> d + R(Theta) p, with R acting on (x, z) as
+    # rotate_y does: (I - R)^-1 = [[1 - cos, sin], [-sin, 1 - cos]] / (2 - 2 cos).
+    co, si = np.cos(turn), np.sin(turn)
+    det = np.where(np.abs(turn) >= MIN_ORBIT_TURN_RAD, 2.0 - 2.0 * co, 1.0)
+    dx, dz = xz[:, n, 0], xz[:, n, 1]
+    centre = np.stack([((1 - co) * dx + si * dz) / det, (-si * dx + (1 - co) * dz) / det], -1)
+    radius = np.zeros(count)
+    for k in range(n):
+        seg = cycles[:, k]
+        points = db.track[seg]  # (N, L, 3), every frame (padding repeats the last)
+        co, si = np.cos(heading[:, k])[:, None], np.sin(heading[:, k])[:, None]
+        x = xz[:, k, 0, None] + co * points[..., 0] + si * points[..., 2]
+        z = xz[:, k, 1, None] + co * points[..., 2] - si * points[..., 0]
+        far = np.hypot(x - centre[:, 0, None], z - centre[:, 1, None]).max(axis=1)
+        radius = np.maximum(radius, far)
+    # Heights over three laps, laps alternating captured (+1) and mirrored (-1).
+    start_y = np.zeros((count, 3 * n + 1))
+    low_y, high_y = np.zeros((count, 3 * n)), np.zeros((count, 3 * n))
+    for k in range(3 * n):
+        seg = cycles[:, k % n]
+        flip = 1.0 if (k // n) % 2 == 0 else -1.0
+        a, b = flip * db.y_low[seg], flip * db.y_high[seg]
+        low_y[:, k] = start_y[:, k] + np.minimum(a, b)
+        high_y[:, k] = start_y[:, k] + np.maximum(a, b)
+        start_y[:, k + 1] = start_y[:, k] + flip * db.end_position[seg, 1]
+    return _Geometry(xz, heading, turn, centre, radius, start_y, low_y, high_y)
+
+
+def _lexicographic_le(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(N,) bool: row a[i] <= row b[i] in lexicographic order, rows of (N, n) int arrays."""
+    differs = a != b
+    first = differs.argmax(axis=1)
+    rows = np.arange(len(a))
+    return ~differs.any(axis=1) | (a[rows, first] < b[rows, first])
+
+
+def _canonical_rows(cycles: np.ndarray) -> np.ndarray:
+    """(N,) bool: the row is the least of its rotations and not one segment repeated (for a
+    cycle whose bins are all equal, its rotations are candidates of the same bin cycle)."""
+    keep = ~(cycles == cycles[:, :1]).all(axis=1)
+    for shift in range(1, cycles.shape[1]):
+        keep &= _lexicographic_le(cycles, np.roll(cycles, -shift, axis=1))
+    return keep
+
+
+def _shortlist(db: SegmentDatabase, members: np.ndarray, size: int) -> np.ndarray:
+    """Up to ``size`` of ``members``, a third each of left turns, right turns and straight
+    segments: the straight ones that stray least from their start (they lengthen a lap least),
+    the turns with the smallest circle they would swim alone (reach / |sin(turn / 2)|, so a
+    full loop, which nets no turn, comes last)."""
+    turn = wrap_angle(db.end_heading[members])
+    straight = np.abs(turn) < STRAIGHT_RAD
+    circle = db.reach[members] / np.maximum(np.abs(np.sin(turn / 2)), 0.05)
+    keep = []
+    for group, key in ((turn >= STRAIGHT_RAD, circle), (turn <= -STRAIGHT_RAD, circle),
+                       (straight, db.reach[members])):
+        pick = np.flatnonzero(group)
+        keep.append(members[pick[np.argsort(key[pick], kind="stable")[: max(1, size // 3)]]])
+    return np.concatenate(keep)
+
+
+def candidate_cycles(db: SegmentDatabase, length: int) -> np.ndarray:
+    """(N, length) int64 candidate cycles of core segments, each once (not its rotations).
+
+    Cycles follow canonical bin cycles (the least rotation of each bin sequence whose joints all
+    have segments); each step draws from a shortlist of its (begin, end) bin pair, shorter when
+    there are many bin cycles so that N stays near ``CYCLE_BUDGET``.
+    """
+    n_bins = db.n_bins
+    pair = db.begin_bin * n_bins + db.end_bin
+    groups = {int(p): np.flatnonzero(pair == p) for p in np.unique(pair)}
+    bins = np.unique(db.begin_bin).tolist()
+    tuples = []
+    for seq in itertools.product(bins, repeat=length):
+        joints = [seq[k] * n_bins + seq[(k + 1) % length] for k in range(length)]
+        least = min(seq[k:] + seq[:k] for k in range(length))
+        if seq == least and all(j in groups for j in joints):
+            tuples.append(joints)
+    if not tuples:
+        return np.zeros((0, length), dtype=np.int64)
+    per_step = int((CYCLE_BUDGET / len(tuples)) ** (1.0 / length))
+    # Single segments are cheap: try all of them (up to the budget).
+    size = max(3, per_step if length == 1 else min(per_step, CYCLE_CANDIDATES))
+    out = []
+    for joints in tuples:
+        lists = [_shortlist(db, groups[j], size) for j in joints]
+        grid = np.stack(np.meshgrid(*lists, indexing="ij"), axis=-1).reshape(-1, length)
+        if len(set(joints)) == 1 and length > 1:
+            grid = grid[_canonical_rows(grid)]
+        out.append(grid)
+    return np.concatenate(out).astype(np.int64)
+
+
+def find_orbits(
+    database: SegmentDatabase,
+    max_radius: float = np.inf,
+    max_height: float = np.inf,
+    per_side: int = ORBITS_PER_SIDE,
+) -> Orbits:
+    """Choose the recovery cycles: per speed bin and side, the ``per_side`` tightest orbit
+    phases (smallest radius plus band height), where the side is that of the orbit's centre
+    seen from the phase's start (a fish by a wall on its left needs an orbit on its right).
+
+    Cycles whose disc is wider than ``max_radius`` or whose band is taller than ``max_height``
+    (library units, m: what the tank leaves for the largest fish) can never fit and are left
+    out. A cycle is kept whole (all its phases) or not at all, which keeps paths closed under
+    taking the tail.
+    """
+    db = database
+    found: list[tuple[float, tuple[int, ...], tuple[int, ...]]] = []  # (score, cycle, sides)
+    for length in range(1, MAX_CYCLE_LENGTH + 1):
+        cycles = candidate_cycles(db, length)
+        if not len(cycles):
+            continue
+        geo = _cycle_geometry(db, cycles)
+        low, high = geo.band(0)
+        height = high - low
+        valid = (
+            (np.abs(geo.turn) >= MIN_ORBIT_TURN_RAD)
+            & (geo.radius <= max_radius)
+            & (height <= max_height)
+        )
+        score = geo.radius + height
+        sides = np.stack([geo.phase_centre(k)[:, 1] > 0 for k in range(length)], -1).astype(int)
+        for i in np.flatnonzero(valid):
+            found.append((float(score[i]), tuple(int(c) for c in cycles[i]),
+                          tuple(int(v) for v in sides[i])))
+    # Best first; ties by shorter cycle, then by segment positions (deterministic).
+    found.sort(key=lambda item: (item[0], len(item[1]), item[1]))
+    count = np.zeros((db.n_bins, 2), dtype=np.int64)
+    kept: list[tuple[int, ...]] = []
+    for _, cycle, sides in found:
+        add = np.zeros_like(count)
+        np.add.at(add, (db.begin_bin[list(cycle)], list(sides)), 1)
+        if np.all(count + add <= per_side):
+            count += add
+            kept.append(cycle)
+    return _orbit_phases(db, kept)
+
+
+def _orbit_phases(db: SegmentDatabase, cycles: list[tuple[int, ...]]) -> Orbits:
+    """The phases of ``cycles`` as :class:`Orbits` rows (cycle order, then phase)."""
+    rows: dict[str, list] = {k: [] for k in ("first", "centre", "radius", "low", "high", "turn",
+                                              "cycle", "phase")}
+    for index, cycle in enumerate(cycles):
+        geo = _cycle_geometry(db, np.array([cycle], dtype=np.int64))
+        for phase, seg in enumerate(cycle):
+            x, z = geo.phase_centre(phase)[0]
+            low, high = geo.band(phase)
+            rows["first"].append(seg)
+            rows["centre"].append([x, 0.0, z])
+            rows["radius"].append(geo.radius[0])
+            rows["low"].append(low[0])
+            rows["high"].append(high[0])
+            rows["turn"].append(geo.turn[0])
+            rows["cycle"].append(index)
+            rows["phase"].append(phase)
+    first = np.array(rows["first"], dtype=np.int64)
+    centre = np.array(rows["centre"], dtype=np.float64).reshape(-1, 3)
+    return Orbits(
+        cycles=cycles,
+        first=first,
+        begin_bin=db.begin_bin[first],
+        centre=centre,
+        radius=np.array(rows["radius"], dtype=np.float64),
+        low=np.array(rows["low"], dtype=np.float64),
+        high=np.array(rows["high"], dtype=np.float64),
+        turn=np.array(rows["turn"], dtype=np.float64),
+        side=(centre[:, 2] > 0).astype(np.int64),
+        cycle=np.array(rows["cycle"], dtype=np.int64),
+        phase=np.array(rows["phase"], dtype=np.int64),
+    )
+
+
+@dataclass
+class RecoveryPaths:
+    """Per speed bin, up to P recovery paths, each as its first move and the points that must
+    fit inside the box allowed for G when the path starts at a state of that bin.
+
+    A path is an orbit phase, or a chain of steps (each one bin closer to an orbit) followed by
+    one. Its points, in the local frame of the path's start (G at the origin, heading 0, library
+    units), are the footprints of its steps and the orbit's disc: the orbit's centre at the
+    band's lowest and highest height, padded horizontally by its radius. Paths come in mirror
+    pairs (slots 2 i and 2 i + 1: first move mirrored, points' y negated), and the rest of a kept
+    path after its first move is a kept path of the bin that move ends in.
+
+    Attributes
+    ----------
+    first : (B, P) int64, the first move of each path, -1 pad.
+    points : (B, P, M, 3) float64, local points (m); padding repeats a point of the path.
+    pad : (B, P, M, 3) float64, half-widths (x, y, z) of the box around each point (m); the
+        horizontal ones are radii, so they survive rotation about y.
+    orbits : the orbits the paths end in.
+    """
+
+    first: np.ndarray
+    points: np.ndarray
+    pad: np.ndarray
+    orbits: Orbits
+
+    @property
+    def n_paths(self) -> int:
+        return self.first.shape[1]
+
+
+def _bin_distance(db: SegmentDatabase, has_orbit: np.ndarray) -> np.ndarray:
+    """(B,) segments needed from each bin to a bin where an orbit starts (large: none)."""
+    far = np.iinfo(np.int64).max // 2
+    distance = np.where(has_orbit, 0, far)
+    for _ in range(db.n_bins):
+        np.minimum.at(distance, db.begin_bin, distance[db.end_bin] + 1)
+    return distance
+
+
+def build_paths(
+    database: SegmentDatabase, orbits: Orbits, max_paths: int = MAX_PATHS
+) -> RecoveryPaths:
+    """Each bin's recovery paths: its orbit phases (best first), else steps towards an orbit,
+    at most ``max_paths`` per bin counting both mirror images. Bins with no way to an orbit get
+    none."""
+    db = database
+    n_bins = db.n_bins
+    half = max(1, max_paths // 2)
+    base: dict[int, list[tuple[int, np.ndarray, np.ndarray]]] = {b: [] for b in range(n_bins)}
+    for q in range(len(orbits.first)):
+        centre, r = orbits.centre[q], orbits.radius[q]
+        points = np.array([[centre[0], orbits.low[q], centre[2]],
+                           [centre[0], orbits.high[q], centre[2]]])
+        entry = (2 * int(orbits.first[q]), points, np.tile([r, 0.0, r], (2, 1)))
+        base[int(orbits.begin_bin[q])].append(entry)
+    distance = _bin_distance(db, np.array([len(base[b]) > 0 for b in range(n_bins)]))
+    memo: dict[int, list[tuple[int, np.ndarray, np.ndarray]]] = {}
+
+    def mirrored(entry):
+        move, points, pad = entry
+        return move ^ 1, points * np.array([1.0, -1.0, 1.0]), pad
+
+    def paths_of(b: int) -> list[tuple[int, np.ndarray, np.ndarray]]:
+        # Steps lead to bins strictly closer to an orbit, so the recursion ends.
+        if b in memo:
+            return memo[b]
+        own = base[b]
+        if not own and distance[b] < n_bins + 1:
+            for s in np.flatnonzero((db.begin_bin == b) & (distance[db.end_bin] < distance[b])):
+                footprint = db.footprint[s]
+                radius = np.full_like(footprint, db.footprint_radius[s])
+                turn = db.end_heading[s]
+                for _, points, pad in paths_of(int(db.end_bin[s])):
+                    # The tail starts where step s ends: move its points into s's start frame.
+                    moved = db.end_position[s] + rotate_y(points, np.cos(turn), np.sin(turn))
+                    own.append((2 * int(s), np.concatenate([footprint, moved]),
+                                np.concatenate([radius, pad])))
+        memo[b] = [e for entry in own[:half] for e in (entry, mirrored(entry))]
+        return memo[b]
+
+    per_bin = [paths_of(b) for b in range(n_bins)]
+    width = max(1, max(len(p) for p in per_bin))
+    n_points = max([len(points) for paths in per_bin for _, points, _ in paths] or [1])
+    first = np.full((n_bins, width), -1, dtype=np.int64)
+    points = np.zeros((n_bins, width, n_points, 3))
+    pad = np.zeros((n_bins, width, n_points, 3))
+    for b, paths in enumerate(per_bin):
+        for p, (move, pts, pd) in enumerate(paths):
+            first[b, p] = move
+            rows = np.minimum(np.arange(n_points), len(pts) - 1)  # repeat the last point
+            points[b, p], pad[b, p] = pts[rows], pd[rows]
+    return RecoveryPaths(first, points, pad, orbits)
+
+
+def recovery_move(
+    paths: RecoveryPaths,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    start: np.ndarray,
+    heading: np.ndarray,
+    speed_bin: np.ndarray,
+    scale: np.ndarray,
+) -> np.ndarray:
+    """The exact recoverability test, at the states' own headings (no sector widening).
+
+    Parameters
+    ----------
+    lower, upper : (n, 3) corners of the allowed region for G (m).
+    start : (n, 3) G (m); heading : (n,) rad; speed_bin : (n,) int64; scale : (n,) fish body
+        length over the library's.
+
+    Returns (n,) int64: the first move of the first recovery path of the state's bin that fits
+    inside [lower, upper] (taking it keeps the fish recoverable), -1 where none fits.
+    """
+    cos, sin = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
+    placed = rotate_y(paths.points[speed_bin], cos, sin)  # (n, P, M, 3)
+    pad = paths.pad[speed_bin]
+    s = scale[:, None, None, None]
+    origin = start[:, None, None, :]
+    fits = (
+        (origin + s * (placed - pad) >= lower[:, None, None, :])
+        & (origin + s * (placed + pad) <= upper[:, None, None, :])
+    ).all(axis=(2, 3))
+    first = paths.first[speed_bin]  # (n, P)
+    fits &= first >= 0
+    pick = first[np.arange(len(first)), fits.argmax(axis=1)]
+    return np.where(fits.any(axis=1), pick, -1)
