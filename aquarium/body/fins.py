@@ -48,16 +48,18 @@ CAUDAL_REACH = 0.255  # lobe tips behind joint 7, fraction of L
 CAUDAL_NOTCH = 0.12  # the fork's notch (the midline trailing edge) behind joint 7, fraction of L
 CAUDAL_SPAN = 1.0  # lobe tip to lobe tip, in units of the body's maximum height
 PECTORAL_SWEEP = np.radians(38.0)  # mean ray from the body axis (backwards), seen from above
-PECTORAL_DROOP = np.radians(30.0)  # mean ray below the horizontal
+PECTORAL_DROOP = np.radians(25.0)  # mean ray below the horizontal
+PECTORAL_ROLL = np.radians(48.0)  # fin plane from the vertical towards the horizontal
 PELVIC_SWEEP = np.radians(30.0)
 PELVIC_DROOP = np.radians(35.0)
+PELVIC_ROLL = np.radians(45.0)
 # (base, outer) segments of each fin's strip per detail, fine to coarse: the outline gets the
-# vertices. In all ≈ 130, 80, 54 and 30 triangles (both sides) at details 0..3.
-CAUDAL_SEGMENTS = ((4, 16), (2, 8), (2, 4), (1, 2))
+# vertices. In all 132, 80, 48 and 30 triangles (both sides) at details 0..3.
+CAUDAL_SEGMENTS = ((4, 16), (2, 8), (1, 4), (1, 2))
 DORSAL_SEGMENTS = ((4, 12), (2, 6), (1, 3), (1, 1))
 ANAL_SEGMENTS = ((2, 6), (1, 3), (1, 2), (1, 1))
 PECTORAL_SEGMENTS = ((2, 4), (1, 4), (1, 3), (0, 2))  # rounded fans: 5, 5, 4, 3 ray tips
-PELVIC_SEGMENTS = ((1, 4), (1, 3), (1, 2), (0, 2))
+PELVIC_SEGMENTS = ((1, 4), (1, 3), (0, 2), (0, 2))
 
 # Body coordinates (s, y, z) of the points of a fin edge for parameters t (n,) in [0, 1].
 EdgeFunction = Callable[[np.ndarray], np.ndarray]
@@ -235,12 +237,12 @@ def carp_fins(net: BodyNet) -> tuple[Fin, ...]:
     for side, name in ((1.0, "left"), (-1.0, "right")):
         fins.append(
             paired_fan(f"pectoral_{name}", shape, (0.295, np.radians(-40.0)), PECTORAL_SWEEP,
-                       PECTORAL_DROOP, np.radians(40.0), np.radians(28.0), 0.19, 0.045, side,
+                       PECTORAL_DROOP, PECTORAL_ROLL, np.radians(32.0), 0.19, 0.045, side,
                        anchor=0.3, segments=PECTORAL_SEGMENTS)
         )
         fins.append(
             paired_fan(f"pelvic_{name}", shape, (0.445, np.radians(-65.0)), PELVIC_SWEEP,
-                       PELVIC_DROOP, np.radians(35.0), np.radians(24.0), 0.13, 0.035, side,
+                       PELVIC_DROOP, PELVIC_ROLL, np.radians(28.0), 0.13, 0.035, side,
                        anchor=0.45, segments=PELVIC_SEGMENTS)
         )
     return tuple(fins)
