@@ -134,36 +134,52 @@ def _sector_boxes(points: np.ndarray, pad: np.ndarray, n_sectors: int):
     placed at any heading of each of the J sectors."""
     delta = 2 * np.pi / n_sectors
     centre = -np.pi + (np.arange(n_sectors) + 0.5) * delta  # (J,)
-    cos, sin = np.cos(centre)[:, None], np.sin(centre)[:, None]
-    placed = rotate_y(points[..., None, :, :], cos, sin)  # (..., J, M, 3)
-    arc = 2 * np.hypot(points[..., 0], points[..., 2]) * np.sin(delta / 4)  # (..., M)
-    grow = pad + arc[..., None] * np.array([1.0, 0.0, 1.0])
-    grow = grow[..., None, :, :]
-    return (placed - grow).min(axis=-2), (placed + grow).max(axis=-2)
+    cos, sin = np.cos(centre)[:, None], np.sin(centre)[:, None]  # (J, 1)
+    px, pz = points[..., None, :, 0], points[..., None, :, 2]  # (..., 1, M)
+    arc = 2 * np.hypot(px, pz) * np.sin(delta / 4)
+    grow_x, grow_z = pad[..., None, :, 0] + arc, pad[..., None, :, 2] + arc
+    # rotate_y per sector, x and z apart: the height does not depend on the heading.
+    x = cos * px + sin * pz  # (..., J, M)
+    z = cos * pz - sin * px
+    shape = x.shape[:-1]
+    y_lo = np.broadcast_to((points[..., 1] - pad[..., 1]).min(axis=-1)[..., None], shape)
+    y_hi = np.broadcast_to((points[..., 1] + pad[..., 1]).max(axis=-1)[..., None], shape)
+    lo = np.stack([(x - grow_x).min(axis=-1), y_lo, (z - grow_z).min(axis=-1)], axis=-1)
+    hi = np.stack([(x + grow_x).max(axis=-1), y_hi, (z + grow_z).max(axis=-1)], axis=-1)
+    return lo, hi
 
 
 def sector_bounds(
-    database: SegmentDatabase, paths: RecoveryPaths, n_sectors: int = N_SECTORS
+    database: SegmentDatabase,
+    paths: RecoveryPaths,
+    n_sectors: int = N_SECTORS,
+    chunk: int = 16,
 ) -> SectorBounds:
-    """The move table: segment footprint and recovery paths after it, per heading sector."""
+    """The move table: segment footprint and recovery paths after it, per heading sector.
+
+    Built ``chunk`` segments at a time (vectorised over them, temporaries stay small)."""
     db = database
+    n_paths = paths.n_paths
     # (C, J, P, 6) while building: lower corner, then the negated upper corner.
-    boxes = np.full((db.n_segments, n_sectors, paths.n_paths, 6), -np.inf, dtype=np.float32)
-    for c in range(db.n_segments):  # one segment at a time keeps the temporaries small
+    boxes = np.full((db.n_segments, n_sectors, n_paths, 6), -np.inf, dtype=np.float32)
+    for first in range(0, db.n_segments, chunk):
+        c = np.arange(first, min(first + chunk, db.n_segments))
         b = db.end_bin[c]
-        valid = np.flatnonzero(paths.first[b] >= 0)
-        if not len(valid):
-            continue
-        turn = db.end_heading[c]
-        after = db.end_position[c] + rotate_y(paths.points[b, valid], np.cos(turn), np.sin(turn))
-        # The segment's own box is shared by every path after it: computed once.
-        radius = np.full(db.footprint[c].shape, db.footprint_radius[c])
-        own_lo, own_hi = _sector_boxes(db.footprint[c], radius, n_sectors)  # (J, 3)
-        lo, hi = _sector_boxes(after, paths.pad[b, valid], n_sectors)  # (V, J, 3)
-        lo, hi = np.minimum(lo, own_lo), np.maximum(hi, own_hi)
-        corners = np.concatenate([lo, -hi], axis=-1).transpose(1, 0, 2)  # (J, V, 6)
-        boxes[c][:, valid] = _round_down(corners)
-    table = boxes.reshape(-1, paths.n_paths, 6).transpose(2, 1, 0)
+        turn = db.end_heading[c][:, None, None]
+        # The paths of each segment's end bin, moved into the segment's start frame (n, P, M, 3).
+        after = db.end_position[c][:, None, None, :] + rotate_y(
+            paths.points[b], np.cos(turn), np.sin(turn)
+        )
+        # The segment's own box is shared by every path after it: computed once (n, J, 3).
+        radius = np.broadcast_to(db.footprint_radius[c][:, None, None], db.footprint[c].shape)
+        own_lo, own_hi = _sector_boxes(db.footprint[c], radius, n_sectors)
+        lo, hi = _sector_boxes(after, paths.pad[b], n_sectors)  # (n, P, J, 3)
+        lo = np.minimum(lo, own_lo[:, None])
+        hi = np.maximum(hi, own_hi[:, None])
+        corners = np.concatenate([lo, -hi], axis=-1).transpose(0, 2, 1, 3)  # (n, J, P, 6)
+        valid = paths.first[b] >= 0  # (n, P): a path slot the bin fills
+        boxes[c] = np.where(valid[:, None, :, None], _round_down(corners), np.float32(-np.inf))
+    table = boxes.reshape(-1, n_paths, 6).transpose(2, 1, 0)
     return SectorBounds(np.ascontiguousarray(table), n_sectors)
 
 

@@ -1,10 +1,17 @@
-"""Segment libraries built from kinematic recipes instead of video, for tests and benchmarks.
+"""Segment libraries built without video, for tests, benchmarks and the default asset.
 
-Each segment integrates a speed profile and a heading profile into a G trajectory in the local
-frame of its first pose (paper 4.1.4), with the body straight at both ends (basic postures) and
-an undulation in between whose amplitude follows the thrust or the turn. They are not captured
-motion; they exist so that the graph, the scheduler and steering can be exercised on a library
-with known glides, accelerations, left and right turns and depth changes.
+:func:`constructed_library` integrates kinematic recipes: each segment integrates a speed profile
+and a heading profile into a G trajectory in the local frame of its first pose (paper 4.1.4), with
+the body straight at both ends (basic postures) and an undulation in between whose amplitude
+follows the thrust or the turn. It is not captured motion; it exists so that the graph, the
+scheduler and steering can be exercised on a library with known glides, accelerations, left and
+right turns and depth changes, every turn able to follow itself.
+
+:func:`swum_library` is real segmented motion: the procedural swimmer
+(:class:`aquarium.motion.swimmer.Swimmer`) swims a seeded track and the segmentation of paper 4.1
+(:func:`aquarium.motion.segmentation.segment_track`) cuts it, exactly as a captured track would
+be. Its segments look like captured ones: turns begin slow and end fast, glides the reverse, and
+most change depth a little.
 """
 
 from __future__ import annotations
@@ -12,7 +19,8 @@ from __future__ import annotations
 import numpy as np
 
 from aquarium.motion.library import Segment, SegmentLibrary
-from aquarium.pose import A0, GX, GY, GZ, RY, RZ
+from aquarium.pose import A0, GX, GY, GZ, RY, RZ, PoseTrack
+from aquarium.tank import DEFAULT_TANK, Tank
 
 FPS = 30.0
 BODY_LENGTH_M = 0.1
@@ -124,4 +132,38 @@ def constructed_library(
         )
     return SegmentLibrary(
         fps=FPS, body_length_m=BODY_LENGTH_M, speed_bins=SPEED_BINS.copy(), segments=segments
+    )
+
+
+def swum_library(
+    n_frames: int = 6000,
+    seed: int = 1,
+    body_length_m: float = 0.2,
+    tank: Tank = DEFAULT_TANK,
+    fps: float = FPS,
+    n_speed_bins: int = 3,
+) -> SegmentLibrary:
+    """Swim one fish for ``n_frames`` frames (seeded) and segment its track (paper 4.1).
+
+    Parameters
+    ----------
+    n_frames : frames to swim; a few thousand give a library with every kind of segment.
+    seed : the swimmer's seed (the same seed, the same library).
+    body_length_m : the fish's body length, stored as the library's (m).
+    tank, fps : where and at which frame rate it swims.
+    n_speed_bins : equal-width speed bins of the library (as ``aquarium segment``).
+    """
+    # Imported here: the swimmer is only needed to build this library.
+    from aquarium.motion.segmentation import segment_track
+    from aquarium.motion.swimmer import Swimmer
+
+    swimmer = Swimmer(1, tank=tank, body_length=body_length_m, fps=fps, seed=seed)
+    poses = swimmer.run(n_frames)[:, 0]  # (n_frames, 9)
+    frame = np.arange(n_frames)
+    track = PoseTrack(poses=poses, time_s=frame / fps, frame=frame)
+    return segment_track(
+        track,
+        source_file=f"swimmer-seed{seed}-poses.csv",
+        n_speed_bins=n_speed_bins,
+        body_length_m=body_length_m,
     )
