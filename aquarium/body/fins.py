@@ -24,7 +24,7 @@ draw call shows both sides.
 The carp's fins (:func:`carp_fins`):
 
 - pectoral pair: fans (a short base low on the flank just behind the gill cover, rays spreading
-  to a rounded edge), held out sideways and back at about 38° from the body axis and angled
+  to a rounded edge), held out sideways and back at about 40° from the body axis and angled
   down, the fin plane rolled towards the horizontal so it shows from the side and from below;
 - pelvic pair: smaller fans on the belly under the front of the dorsal fin;
 - dorsal: a long base from 0.35 to 0.65 L, tallest at its front, the margin falling to the rear;
