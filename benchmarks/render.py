@@ -5,12 +5,17 @@ every frame as the app does, one ``read_rgba`` per frame (which waits for the GP
 JSON line: fps per fish count (and the empty tank), fish triangles drawn per frame, fish per
 level of detail, and where a frame's time goes (swimmer, control nets, GL submission, readback).
 
+``fps`` holds the camera still, as a viewer mostly does: the scene then reuses the shaded tank
+from the previous frame. ``fps_moving_camera`` orbits the camera a little every frame, so the
+tank is drawn afresh each time: the figures for a viewer dragging the view.
+
     python benchmarks/render.py [--seconds 2.0] [--repeats 3]
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import time
 
@@ -25,8 +30,12 @@ SIZE = (1280, 720)
 CASES = {"empty": (0, 0.2), "1": (1, 0.2), "10": (10, 0.2), "100": (100, 0.2), "1000": (1000, 0.05)}
 
 
-def measure(scene, target, camera, n_fish, length, seconds, repeats):
-    """Best and median fps over ``repeats`` runs of ``seconds`` each, plus a time breakdown."""
+ORBIT_RAD_PER_FRAME = 0.003  # the moving camera's yaw step
+
+
+def measure(scene, target, camera, n_fish, length, seconds, repeats, moving=False):
+    """Best and median fps over ``repeats`` runs of ``seconds`` each, plus a time breakdown;
+    ``moving`` turns the camera by ``ORBIT_RAD_PER_FRAME`` every frame."""
     swimmer = Swimmer(n_fish, body_length=length, seed=0) if n_fish else None
     if n_fish:
         scene.set_fish_looks(n_fish, seed=0)
@@ -42,14 +51,20 @@ def measure(scene, target, camera, n_fish, length, seconds, repeats):
         return out
 
     fish.model.control_nets = timed_nets
+    step = 0
     try:
         def frame(clock):
+            nonlocal step
             start = time.perf_counter()
             poses = swimmer.step() if swimmer else None
             lengths = swimmer.lengths if swimmer else None
             clock["swim"] += time.perf_counter() - start
+            view = camera
+            if moving:
+                step += 1
+                view = dataclasses.replace(camera, yaw=camera.yaw + ORBIT_RAD_PER_FRAME * step)
             start = time.perf_counter()
-            scene.render(target, camera, poses, lengths)
+            scene.render(target, view, poses, lengths)
             clock["submit"] += time.perf_counter() - start
             start = time.perf_counter()
             target.read_rgba()
@@ -95,12 +110,17 @@ def main() -> None:
     camera = OrbitCamera.fit_tank(SIZE)
     results = {name: measure(scene, target, camera, n, length, args.seconds, args.repeats)
                for name, (n, length) in CASES.items()}
+    moving = {name: measure(scene, target, camera, n, length, args.seconds, args.repeats,
+                            moving=True)
+              for name, (n, length) in CASES.items()}
     print(json.dumps({
         "benchmark": "render",
         "size": list(SIZE),
         "fps": {name: r["best"] for name, r in results.items()},
         "triangles": {name: r["triangles"] for name, r in results.items() if name != "empty"},
         "fps_median": {name: r["median"] for name, r in results.items()},
+        "fps_moving_camera": {name: r["best"] for name, r in moving.items()},
+        "fps_moving_camera_median": {name: r["median"] for name, r in moving.items()},
         "fish_per_level": {name: r["per_level"] for name, r in results.items() if name != "empty"},
         "ms_per_frame": {name: r["ms"] for name, r in results.items()},
         "renderer": ctx.info["GL_RENDERER"],
