@@ -150,6 +150,7 @@ class FishPass:
             self.nets.release()
         self.nets = self.ctx.texture((self.model.n_control, capacity), 3, dtype="f4")
         self.nets.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self._nets_staging = np.empty((capacity, self.model.n_control, 3), dtype=np.float32)
         body_instance = instance_format(self.body_program)
         fin_instance = instance_format(self.fin_program)
         row_bytes = 4 * INSTANCE_WIDTH
@@ -229,7 +230,10 @@ class FishPass:
         if len(order) == 0:
             return
         nets = self.model.control_nets(poses, lengths)
-        self.nets.write(nets.astype(np.float32).tobytes(), viewport=(0, 0, nets.shape[1], k))
+        # Converted into a buffer kept between frames and handed to GL without another copy.
+        staging = self._nets_staging[:k]
+        np.copyto(staging, nets, casting="same_kind")
+        self.nets.write(staging, viewport=(0, 0, nets.shape[1], k))
 
         counts = np.diff(starts)
         self.fish_per_level[:] = counts
