@@ -219,3 +219,36 @@ def test_bin_by_level_orders_fish_nearest_first_within_a_level():
     order, starts = bin_by_level(levels, 2, depth)
     assert order.tolist() == [5, 1, 2, 4, 0]
     assert starts.tolist() == [0, 2, 5]
+
+
+def test_vertex_lit_levels_shade_like_per_pixel_lighting(ctx, scene):
+    # The coarse levels light their bodies per vertex; on the same fish the picture must match
+    # the per-pixel lighting closely (same pixels covered, nearly the same colours).
+    from aquarium.render.fish_pass import FishPass
+
+    level = scene.fish.vertex_lit_from
+    view = OrthoView("front", (360, 240), (POSE[0], POSE[1]), 1400.0)
+    camera = OrthoCamera(view)
+    per_pixel = FishPass(ctx, scene.fish.model, vertex_lit_from=len(RENDER_LEVELS))
+    pictures = []
+    vertex_lit = scene.fish
+    target = RenderTarget(ctx, view.size, ids=True)
+    try:
+        for fish in (vertex_lit, per_pixel):
+            fish.target_edge_px = fish.relative_edges[level] * 0.2 * view.pixels_per_metre * 1.0001
+            fish.set_appearance(fish_appearance(1, seed=5))
+            scene.fish = fish
+            scene.render(target, camera, POSE[None], np.array([0.2]))
+            assert fish.fish_per_level[level] == 1
+            pictures.append((target.read_ids() == 1, target.read_rgb().astype(float)))
+    finally:
+        scene.fish = vertex_lit
+        vertex_lit.target_edge_px = TARGET_EDGE_PX
+        per_pixel.release()
+        target.release()
+    (mask_a, rgb_a), (mask_b, rgb_b) = pictures
+    assert mask_a.sum() > 3000 and np.array_equal(mask_a, mask_b)
+    difference = np.abs(rgb_a[mask_a] - rgb_b[mask_a])
+    assert difference.mean() < 6.0
+    assert np.percentile(difference, 95) < 25.0
+    assert rgb_a[mask_a].std() > 10  # shaded and patterned, not flat

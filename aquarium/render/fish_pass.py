@@ -26,6 +26,7 @@ from aquarium.render.fish_geometry import BODY_FORMAT, FIN_FORMAT, level_geometr
 from aquarium.render.lod import (
     RENDER_LEVELS,
     TARGET_EDGE_PX,
+    VERTEX_LIT_FROM,
     bin_by_level,
     choose_levels,
     relative_edge_lengths,
@@ -84,6 +85,7 @@ class FishPass:
     model : the body model (it builds the meshes).
     target_edge_px : the level-of-detail target (see :mod:`aquarium.render.lod`).
     levels : (along, around) of the levels of detail, finest first.
+    vertex_lit_from : the first level whose bodies are lit per vertex (none: len(levels)).
     """
 
     def __init__(
@@ -92,25 +94,33 @@ class FishPass:
         model: FishModel,
         target_edge_px: float = TARGET_EDGE_PX,
         levels: tuple[tuple[int, int], ...] = RENDER_LEVELS,
+        vertex_lit_from: int = VERTEX_LIT_FROM,
     ):
         self.ctx = ctx
         self.model = model
         self.meshes = [model.mesh_for(along, around) for along, around in levels]
         self.target_edge_px = target_edge_px
+        body_attributes = (*attr.BODY_VERTEX, attr.FISH_INSTANCE, attr.FISH_MATERIAL,
+                           attr.FISH_TINT)
         self.body_program = create_program(
             ctx, "fish_body.vert", "fish.frag", defines={"RING_POINTS": RING},
-            attributes=(*attr.BODY_VERTEX, attr.FISH_INSTANCE, attr.FISH_MATERIAL,
-                        attr.FISH_TINT),
+            attributes=body_attributes,
+        )
+        self.body_lit_program = create_program(
+            ctx, "fish_body.vert", "fish.frag", defines={"RING_POINTS": RING, "VERTEX_LIT": 1},
+            attributes=body_attributes,
         )
         self.fin_program = create_program(
             ctx, "fish_fin.vert", "fish.frag", defines={"FINS": 1},
             attributes=(*attr.FIN_VERTEX, attr.FISH_INSTANCE, attr.FISH_FIN_COLOUR,
                         attr.FISH_TINT),
         )
-        for program in (self.body_program, self.fin_program):
+        for program in (self.body_program, self.body_lit_program, self.fin_program):
             FRAME.bind(program)
             program["u_nets"] = NETS_UNIT
-        self.body_program["u_patterns"] = PATTERNS_UNIT
+        for program in (self.body_program, self.body_lit_program):
+            program["u_patterns"] = PATTERNS_UNIT
+        self.vertex_lit_from = vertex_lit_from
 
         self.levels: list[_Level] = []
         for mesh in self.meshes:
@@ -151,10 +161,12 @@ class FishPass:
         self.nets = self.ctx.texture((self.model.n_control, capacity), 3, dtype="f4")
         self.nets.filter = (moderngl.NEAREST, moderngl.NEAREST)
         self._nets_staging = np.empty((capacity, self.model.n_control, 3), dtype=np.float32)
-        body_instance = instance_format(self.body_program)
         fin_instance = instance_format(self.fin_program)
         row_bytes = 4 * INSTANCE_WIDTH
-        for level in self.levels:
+        for index, level in enumerate(self.levels):
+            body_program = (self.body_lit_program if index >= self.vertex_lit_from
+                            else self.body_program)
+            body_instance = instance_format(body_program)
             for obj in (level.body_vao, level.fins_vao, level.body_instances,
                         level.fin_instances):
                 if obj is not None:
@@ -162,7 +174,7 @@ class FishPass:
             level.body_instances = self.ctx.buffer(reserve=row_bytes * capacity, dynamic=True)
             level.fin_instances = self.ctx.buffer(reserve=row_bytes * capacity, dynamic=True)
             level.body_vao = self.ctx.vertex_array(
-                self.body_program,
+                body_program,
                 [(level.body_vertices, BODY_FORMAT, *attr.BODY_VERTEX),
                  (level.body_instances, body_instance[0], *body_instance[1])],
                 index_buffer=level.body, index_element_size=4,
@@ -269,6 +281,7 @@ class FishPass:
             for obj in level.resources():
                 if obj is not None:
                     obj.release()
-        for obj in (self.nets, self.patterns, self.body_program, self.fin_program):
+        for obj in (self.nets, self.patterns, self.body_program, self.body_lit_program,
+                    self.fin_program):
             if obj is not None:
                 obj.release()

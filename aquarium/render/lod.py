@@ -21,6 +21,9 @@ TARGET_EDGE_PX = 14.0
 # multiple of 4 or 6 so the back, belly and flanks (v = 0, 1/4, 1/2, 3/4) are vertices where
 # the outline seen from the side or from above passes.
 RENDER_LEVELS = ((30, 32), (18, 16), (12, 12), (8, 8), (6, 6))
+# From this level on (fish below ~120 px long) bodies are lit per vertex: a vertex then covers
+# a few pixels, and per-pixel shading is what a software rasteriser pays most for.
+VERTEX_LIT_FROM = 3
 
 
 def relative_edge_lengths(

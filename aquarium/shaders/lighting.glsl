@@ -68,14 +68,30 @@ float depth_light(vec3 p) {
 }
 
 // Diffuse + hemisphere ambient + a Blinn-Phong highlight for unit normal n and unit vector v
-// towards the camera, before the light's dimming with depth.
-vec3 shade_towards(vec3 n, vec3 v, vec3 albedo, float specular, float shininess) {
+// towards the camera, before the light's dimming with depth, split into what multiplies the
+// albedo and what adds to it: colour = albedo * multiply + add.
+void light_terms(vec3 n, vec3 v, float specular, float shininess, out vec3 multiply, out vec3 add) {
     vec3 l = light_direction.xyz;
     float diffuse = max(dot(n, l), 0.0);
     vec3 ambient = mix(ambient_bottom.rgb, ambient_top.rgb, 0.5 + 0.5 * n.y);
     vec3 h = normalize(l + v);
     float highlight = pow(max(dot(n, h), 0.0), shininess) * step(0.0, dot(n, l));
-    return albedo * (ambient + diffuse * light_colour.rgb) + specular * highlight * light_colour.rgb;
+    multiply = ambient + diffuse * light_colour.rgb;
+    add = specular * highlight * light_colour.rgb;
+}
+
+vec3 shade_towards(vec3 n, vec3 v, vec3 albedo, float specular, float shininess) {
+    vec3 multiply;
+    vec3 add;
+    light_terms(n, v, specular, shininess, multiply, add);
+    return albedo * multiply + add;
+}
+
+// A little light wraps round the silhouette (scattering in the water and the skin), which
+// separates a fish from a dark background without outlining it.
+vec3 rim_light(vec3 n, vec3 v) {
+    float edge = 1.0 - abs(dot(n, v));
+    return 0.10 * edge * edge * edge * ambient_top.rgb;
 }
 
 // The same at world point p, dimmed with depth.
