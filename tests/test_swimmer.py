@@ -11,11 +11,12 @@ import numpy as np
 import pytest
 
 from aquarium.errors import AquariumError
+from aquarium.motion.segmentation import segment_track
 from aquarium.motion.swim_kinematics import head_recoil, tail_excursion, wave_bends
 from aquarium.motion.swim_steering import turn_clearance, turn_shape
 from aquarium.motion.swim_style import CARP
 from aquarium.motion.swimmer import Swimmer
-from aquarium.pose import body_rotation, wrap_angle
+from aquarium.pose import PoseTrack, body_rotation, wrap_angle
 from aquarium.tank import DEFAULT_TANK, Tank
 
 FPS = 30.0
@@ -208,7 +209,9 @@ def test_turns_go_both_ways_with_the_bends_biased_to_the_turn_side(carp):
         for (_, before), (after, _) in zip(basic[:-1], basic[1:], strict=True):
             # The beats between two basic postures, from the last one before to the first after.
             change = heading[after] - heading[before - 1]
-            if abs(change) < np.radians(20.0):
+            # The mean over a burst cancels the wave only roughly (bursts are not whole beats):
+            # below 30 degrees a small turn's bias can drown in what is left of the wave.
+            if abs(change) < np.radians(30.0):
                 continue
             bias = track[before:after, 5:9].sum(axis=-1).mean()
             assert np.sign(bias) == np.sign(change), (k, before, np.degrees(change))
@@ -230,12 +233,49 @@ def test_a_left_turn_bends_the_body_into_a_c_to_the_left():
     swimmer = Swimmer(1, tank=OPEN_WATER, fps=FPS, seed=3)
     poses = swimmer.run(1500)[:, 0]
     path = np.unwrap(np.arctan2(-np.diff(poses[:, 2]), np.diff(poses[:, 0])))
-    window = np.ones(13) / 13  # about one beat
+    # About one beat (measured from the tail's crossings within bursts).
+    periods = np.diff(upward_crossings(poses[:, 8]))
+    beat = int(round(np.median(periods[periods < FPS])))
+    window = np.ones(beat) / beat
     yaw_rate = np.convolve(np.diff(path) * FPS, window, mode="valid")  # rad/s of G's path
     lean = np.convolve(poses[1:-1, 5:9].sum(-1), window, mode="valid")
     turning = np.abs(yaw_rate) > np.radians(60.0)
     assert turning.sum() > 30
     assert np.all(np.sign(lean[turning]) == np.sign(yaw_rate[turning]))
+
+
+def test_segmented_turns_are_mostly_moderate_with_straight_bursts_among_them(carp):
+    # What the segment library built from this output holds (paper 4.1 rules, the
+    # segmentation module): turns of many sizes both ways, U-turns a minority, and a fair share
+    # of straight accelerating bursts, as carp in a tank show (walls force the sharp turns).
+    swimmer, poses = carp
+    n_frames, k = poses.shape[:2]
+    frame = np.repeat(np.arange(n_frames), k)
+    track = PoseTrack(
+        poses.reshape(-1, 9), frame / FPS, frame, {"fish": np.tile(np.arange(k), n_frames)}
+    )
+    library = segment_track(track, "swum.csv", body_length_m=0.2)
+    labels = np.array([segment.label for segment in library.segments])
+    turned = np.degrees([segment.poses[-1, 3] for segment in library.segments])
+    is_turn = np.isin(labels, ["left_turn", "right_turn"])
+    turns = turned[is_turn]
+    size = np.abs(turns)
+    assert np.all(np.sign(turns) == np.where(labels[is_turn] == "left_turn", 1, -1))
+    assert len(turns) > 20 * 20
+    assert 30.0 <= np.median(size) <= 90.0
+    assert np.mean(size >= 120.0) < 0.35  # U-turns are a minority
+    assert np.mean(size > 200.0) < 0.01  # and never a turn and a half in one burst
+    # Several sizes, each way.
+    for side in (turns > 0, turns < 0):
+        counts = np.histogram(size[side], bins=[15, 45, 90, 135, 200])[0]
+        assert np.all(counts >= 0.03 * len(turns)), counts
+    vibrations = np.isin(labels, ["acceleration", "left_turn", "right_turn"])
+    assert np.mean(labels[vibrations] == "acceleration") >= 0.2
+    # Glides at several speeds, and depth changes up and down.
+    glides = np.array([s.v_begin for s in library.segments if s.label == "deceleration"])
+    assert np.percentile(glides, 90) > 1.5 * np.percentile(glides, 10)
+    climbed = np.array([segment.poses[-1, 1] for segment in library.segments])
+    assert np.sum(climbed > 0.02) > 50 and np.sum(climbed < -0.02) > 50
 
 
 # -- depth --------------------------------------------------------------------------------------

@@ -20,7 +20,7 @@ class SwimStyle:
     """Parameters of :class:`aquarium.motion.swimmer.Swimmer`. Angles in degrees, times in s."""
 
     # -- the body wave ------------------------------------------------------------------------
-    fish_frequency_hz: Range = (1.4, 2.4)
+    fish_frequency_hz: Range = (1.1, 1.9)
     """Each fish's cruising tail-beat frequency."""
     burst_frequency_factor: Range = (0.85, 1.25)
     """Per burst, times the fish's frequency (faster bursts accelerate harder)."""
@@ -37,10 +37,12 @@ class SwimStyle:
     """Head yaw (radians) per body length of lateral tail offset: the head is not a fixed stick."""
 
     # -- beat and glide -----------------------------------------------------------------------
-    burst_beats: tuple[int, int] = (2, 6)
+    burst_beats: tuple[int, int] = (2, 3)
     """Whole beats per burst, inclusive; the last beat fades the wave out to a straight body."""
     ramp_in_beats: float = 0.5
     ramp_out_beats: float = 1.0
+    start_beating_share: float = 0.5
+    """About this share of the fish start mid-burst, the rest in a glide (not all in step)."""
     glide_s: Range = (0.35, 1.4)
     basic_posture_deg: float = 4.0
     """Paper 4.1.1: a basic posture has every bend within this; glides are basic postures and
@@ -53,15 +55,25 @@ class SwimStyle:
     """Quadratic drag ``dU/dt = -k U^2 / L``: with k = 1.5 a glide halves its speed in ~0.7 L/U."""
 
     # -- turns --------------------------------------------------------------------------------
-    turn_probability: float = 0.45
-    """Chance that a burst turns towards a fresh goal point (if that point is off to a side)."""
-    min_turn_deg: float = 25.0
-    max_spontaneous_turn_deg: float = 120.0
+    turn_probability: float = 0.35
+    """Chance that a burst away from walls turns of its own accord (if the turn has room)."""
+    spontaneous_turn_deg: Range = (25.0, 95.0)
+    """Size of a turn of the fish's own accord: moderate, as carp in a tank mostly turn."""
+    open_side_preference: float = 0.7
+    """Chance that a turn of the fish's own accord goes to the side facing the tank's middle."""
     spontaneous_turn_rate_deg_s: Range = (70.0, 160.0)
     """Mean yaw rate of a turn; the rate follows a raised cosine peaking at twice the mean."""
     avoid_turn_rate_deg_s: Range = (150.0, 220.0)
     avoid_rate_factors: tuple[float, ...] = (1.0, 1.4, 1.8)
     """A turn away from a wall tries these multiples of its drawn rate, gentlest first."""
+    avoid_side_tolerance_deg: float = 40.0
+    """A turn away from a wall goes to a drawn side if that costs at most this much more turn."""
+    avoid_overshoot_probability: float = 0.4
+    avoid_overshoot_deg: float = 60.0
+    """With that chance a turn away from a wall goes on by up to this much more (if there is
+    room): out into open water instead of along the wall."""
+    avoid_overshoot_limit_deg: float = 100.0
+    """...but never to a turn larger than this: a sharp turn is what a wall forces, no more."""
     bias_per_yaw_rate_s: float = 0.12
     """Turning bias summed over the four bends (rad) per rad/s of yaw rate: a C towards the turn."""
     bias_weights: tuple[float, float, float, float] = (0.2, 0.25, 0.25, 0.3)
@@ -72,7 +84,7 @@ class SwimStyle:
     # -- staying in the tank ------------------------------------------------------------------
     margin_lengths: float = 0.5
     """G stays this many body lengths inside every wall, floor and surface."""
-    buffer_lengths: float = 0.2
+    buffer_lengths: float = 0.1
     """Steering starts this far inside the margin."""
     lookahead_s: float = 0.4
     lookahead_lengths: float = 0.2

@@ -34,6 +34,7 @@ from aquarium.motion.swim_kinematics import (
     wave_bends,
     wave_phasors,
 )
+from aquarium.motion.swim_start import open_headings, spread_positions
 from aquarium.motion.swim_steering import (
     heading_towards,
     pitch_for_depth,
@@ -55,9 +56,11 @@ MIN_TURN_S = 0.3
 MIN_FPS = 10.0
 """Below this the fastest tail beats (4.8 Hz) would alias between frames."""
 
-# Candidate heading changes for an avoidance turn, tried smallest first (degrees, both sides:
-# a U-turn to the left and one to the right sweep opposite sides).
-_AVOID_ANGLES = np.radians([30, -30, 60, -60, 90, -90, 120, -120, 150, -150, 180, -180.0])
+AVOID_STEP_DEG = 15.0
+"""Candidate avoidance turns are this far apart in heading change (each turn shifts the grid)."""
+
+AVOID_JITTERS = 5
+"""The grid of avoidance turn sizes comes shifted by this many fractions of a step."""
 
 
 def _uniform(rng: np.random.Generator, bounds: tuple[float, float], size) -> np.ndarray:
@@ -78,7 +81,8 @@ class Swimmer:
         ``CARP.steady()`` swims without glides, spontaneous turns or depth changes.
 
     Raises :class:`AquariumError` (one line) for a bad count, length or fps, and for a tank with
-    no room for the fish to turn (2 body lengths across one way, 3 the other, 1.5 high).
+    no room for the fish to turn (:data:`ROOM_LENGTHS`: in the default tank, body lengths up
+    to 0.255 m for several fish, 0.281 m for one).
 
     Attributes
     ----------
@@ -114,7 +118,7 @@ class Swimmer:
 
         variation = 0.0 if k == 1 else LENGTH_VARIATION
         self.lengths = body_length * rng.uniform(1.0 - variation, 1.0 + variation, k)
-        _check_tank_fits(tank, body_length * (1.0 + variation))
+        _check_tank_fits(tank, body_length, 1.0 + variation)
         self.margins = s.margin_lengths * self.lengths
         # G must keep its margin from the glass; steering aims to keep it in a box a buffer
         # smaller still (K, 3), so that a turn that has to cut a corner still has room.
@@ -161,21 +165,34 @@ class Swimmer:
         self._quietest_peak = sampled.min(axis=-1)
         self._loudest_peak = self._amplitudes.max(axis=-1)
         self._basic_limit = math.radians(s.basic_posture_deg)
-        # Candidate avoidance turns (1, C): every angle at every rate factor, gentlest first.
-        factors = np.asarray(s.avoid_rate_factors)
-        self._avoid_changes = np.tile(_AVOID_ANGLES, factors.size)[None, :]
-        self._avoid_factors = np.repeat(factors, _AVOID_ANGLES.size)[None, :]
-        self._avoid_shapes = turn_shape(self._avoid_changes)  # (S, 1, C) complex
+        # Candidate avoidance turns, C of them, ordered by the size of the heading change, then
+        # by rate (gentlest first), then side. Sizes stand on a grid AVOID_STEP_DEG apart that
+        # each turn shifts by one of AVOID_JITTERS fractions of a step (the last size, 180
+        # degrees, stays), and either side may be tried first: 2J tables of changes (2J, C) and
+        # of their shapes (2J, S, C), made once here, and the rate factors (1, C).
+        factors = np.asarray(s.avoid_rate_factors, dtype=np.float64)
+        steps = np.arange(1, int(round(180.0 / AVOID_STEP_DEG)) + 1, dtype=np.float64)
+        shift = np.arange(AVOID_JITTERS) / AVOID_JITTERS
+        sizes = steps[None, :] - np.where(steps == steps[-1], 0.0, shift[:, None])  # (J, steps)
+        sizes = np.radians(AVOID_STEP_DEG) * np.repeat(sizes, 2 * factors.size, axis=1)
+        sides = np.tile([1.0, -1.0], steps.size * factors.size)
+        changes = np.concatenate([sizes * sides, -sizes * sides])  # (2J, C)
+        self._avoid_changes = changes
+        self._avoid_shapes = np.ascontiguousarray(turn_shape(changes).transpose(1, 0, 2))
+        self._avoid_factors = np.tile(np.repeat(factors, 2), steps.size)[None, :]
+        self._avoid_first_side = sides[None, :] > 0.0  # (1, C): on the side tried first
+        self._side_tolerance = math.radians(s.avoid_side_tolerance_deg)
+        self._overshoot_limit = math.radians(s.avoid_overshoot_limit_deg)
 
         # Motion state.
-        # Start in the middle of the steering box, heading mostly along the tank's length (x),
-        # so that no fish begins with a wall right in front of it.
-        self._position = (
-            _uniform(rng, (0.25, 0.75), (k, 3)) * (self._soft_upper - self._soft_lower)
-            + self._soft_lower
+        # Start spread over the tank (inside every fish's steering box, apart from each other),
+        # at varied depths, each facing a way with a glide's worth of open water ahead.
+        self._position = spread_positions(
+            rng, self._soft_lower.max(axis=0), self._soft_upper.min(axis=0), k
         )
+        start_reach = self._cruise_speed * (s.lookahead_s + 1.0) + self._lookahead_min
         self._psi = wrap_angle(  # heading of the swimming path
-            rng.integers(0, 2, k) * math.pi + _uniform(rng, (-0.4, 0.4), k)
+            open_headings(rng, self._position, start_reach, self._soft_lower, self._soft_upper)
         )
         self._pitch = np.zeros(k)
         self._speed = self._cruise_speed * _uniform(rng, (0.5, 1.0), k)
@@ -190,6 +207,8 @@ class Swimmer:
         self._fade_start = np.zeros(k)
         self._envelope = np.zeros(k)
         self._frequency = self._base_frequency.copy()
+        # What a fade from now and the shortest glide after it take, s.
+        self._glide_time = s.ramp_out_beats / self._frequency + s.min_glide_frames * self._dt
         phasors = wave_phasors(self._amplitudes, self._joint_lag)  # (K, 2, 4)
         self._wave_cos = np.ascontiguousarray(phasors[:, 0, :].T)
         self._wave_sin = np.ascontiguousarray(phasors[:, 1, :].T)
@@ -210,8 +229,32 @@ class Swimmer:
         self._turn_duration = np.ones(k)
         self._turn_start_psi = np.zeros(k)
         self._turn_change = np.zeros(k)
+        # The burst's steady speed to return to when a braking (avoidance) turn ends, m/s.
+        self._free_speed = self._steady_speed.copy()
         self._poses = np.zeros((k, 9))
-        self._compose(np.zeros((4, k)), np.zeros(k))
+        self._start_in_step(s.start_beating_share)
+
+    def _start_in_step(self, share: float) -> None:
+        """Put about ``share`` of the fish mid-burst at a drawn beat (the rest glide, each for a
+        drawn time), so that the school does not beat in step, and write the first poses."""
+        s, rng, k = self.style, self._rng, self.n_fish
+        mid_burst = np.flatnonzero(rng.random(k) < share)
+        if mid_burst.size:
+            self._start_bursts(mid_burst)
+            # Past the ramp-in, before the fade: the wave is at full strength and has left the
+            # basic posture.
+            u = rng.random(mid_burst.size)
+            fade = self._fade_start[mid_burst]
+            self._beat[mid_burst] = s.ramp_in_beats + u * (fade - s.ramp_in_beats)
+            self._envelope[mid_burst] = 1.0
+            self._left_basic[mid_burst] = True
+            self._speed[mid_burst] = self._steady_speed[mid_burst] * _uniform(
+                rng, (0.7, 1.0), mid_burst.size
+            )
+        angle = 2.0 * np.pi * self._beat
+        full_wave = np.sin(angle) * self._burst_cos - np.cos(angle) * self._burst_sin
+        bends = self._envelope * full_wave
+        self._compose(bends, self._envelope * head_recoil(full_wave.T, s.recoil_gain))
 
     # -- public ---------------------------------------------------------------------------------
 
@@ -249,6 +292,9 @@ class Swimmer:
             1.0 - np.cos(2.0 * np.pi * u)
         )
         self._turning = turning & (u < 1.0)
+        finished = turning & ~self._turning
+        if finished.any():  # a braking turn is over: the burst drives on at its own speed
+            self._steady_speed[finished] = self._free_speed[finished]
 
         # The body, joint-major (4, K): travelling wave plus the turning bias (a C towards the
         # turn's side). A_i sin(w - i lag) = sin(w) A_i cos(i lag) - cos(w) A_i sin(i lag).
@@ -328,14 +374,23 @@ class Swimmer:
     # -- events ---------------------------------------------------------------------------------
 
     def _decide(self, cos_psi: np.ndarray, sin_psi: np.ndarray) -> None:
-        """Start what the next frame does: bursts (a glide is over, or a wall is ahead) and turns
-        (spontaneous at a burst's start, or away from a wall). ``cos_psi``, ``sin_psi`` (K,) of
-        the present heading."""
+        """Start what the next frame does. ``cos_psi``, ``sin_psi`` (K,) of the present heading.
+
+        Two look-aheads: the *reach* (a short one, which a fish must never swim into the wall
+        within) and the *glide reach* (the reach plus what a burst fading out now and its
+        shortest glide cover). A fish plans its bursts like a carp in a tank: a burst ends (its
+        wave fades) when the wall is within the glide reach, so that a straight burst stays a
+        straight burst; a glide that ends facing a wall within the glide reach starts a burst
+        that turns away (by just what frees the way); other bursts turn of their own accord now
+        and then or go straight. A wall within the reach of a beating fish makes it turn there
+        and then (the safety net behind the planning).
+        """
         s = self.style
         reach = self._speed * s.lookahead_s + self._lookahead_min
-        danger = wall_ahead(
-            self._position, cos_psi, sin_psi, reach, self._soft_lower, self._soft_upper
-        )
+        glide_reach = reach + self._speed * self._glide_time
+        lower, upper, position = self._soft_lower, self._soft_upper, self._position
+        danger = wall_ahead(position, cos_psi, sin_psi, reach, lower, upper)
+        near = wall_ahead(position, cos_psi, sin_psi, glide_reach, lower, upper)
         # A glide lasts at least a few frames, so that it is a clean run of basic postures.
         may_leave_glide = ~self._beating & (self._glide_frames >= s.min_glide_frames)
         glide_done = may_leave_glide & (
@@ -343,16 +398,25 @@ class Swimmer:
         )
         # A fading wave already held in the basic posture is not revived: the glide has begun.
         held = (self._beat >= self._fade_start) & (self._envelope <= self._hold_level)
-        avoid = danger & ~self._turning & ((self._beating & ~held) | may_leave_glide)
-        start = glide_done | (avoid & may_leave_glide)
+        # (Only a wave that has left the basic posture fades: a burst is never a non-event.)
+        driving = self._beating & (self._beat < self._fade_start) & ~self._turning
+        fade = driving & near & ~danger & self._left_basic
+        if fade.any():
+            self._fade_start[fade] = self._beat[fade]
+        avoid = danger & ~self._turning & self._beating & ~held
+        start = glide_done | (near & may_leave_glide)
         if start.any():
-            self._start_bursts(np.flatnonzero(start))
-            spontaneous = np.flatnonzero(start & ~avoid)
+            idx = np.flatnonzero(start)
+            self._start_bursts(idx)
+            planned = near[idx]
+            if planned.any():
+                self._start_avoid_turns(idx[planned], reach, glide_reach)
+            spontaneous = idx[~planned]
             spontaneous = spontaneous[self._rng.random(spontaneous.size) < s.turn_probability]
             if spontaneous.size:
-                self._start_spontaneous_turns(spontaneous, reach)
+                self._start_spontaneous_turns(spontaneous, glide_reach)
         if avoid.any():
-            self._start_avoid_turns(np.flatnonzero(avoid), reach)
+            self._start_avoid_turns(np.flatnonzero(avoid), reach, 2.0 * reach)
 
     def _start_bursts(self, idx: np.ndarray) -> None:
         """Start bursts for fish ``idx`` (M,): their beats, frequency, amplitude, the steady speed
@@ -367,6 +431,7 @@ class Swimmer:
         frequency = self._base_frequency[idx] * _uniform(rng, s.burst_frequency_factor, m)
         frequency = np.clip(frequency, *s.frequency_limits_hz)
         self._frequency[idx] = frequency
+        self._glide_time[idx] = s.ramp_out_beats / frequency + s.min_glide_frames * self._dt
         self._beat_step[idx] = frequency * self._dt
         factor = _uniform(rng, s.burst_amplitude_factor, m)
         self._burst_cos[:, idx] = self._wave_cos[:, idx] * factor
@@ -402,39 +467,75 @@ class Swimmer:
         self._glide_frames[idx] = 0
 
     def _start_spontaneous_turns(self, idx: np.ndarray, reach: np.ndarray) -> None:
-        """Turn towards a fresh goal point in the tank if it lies off to a side and the turn
-        (and a straight run after it) keeps the fish inside its steering box."""
-        s, rng = self.style, self._rng
-        low, high = self._soft_lower[idx], self._soft_upper[idx]
-        goal = low + _uniform(rng, (0.0, 1.0), (len(idx), 3)) * (high - low)
-        change = wrap_angle(heading_towards(self._position[idx], goal) - self._psi[idx])
-        limit = math.radians(s.max_spontaneous_turn_deg)
-        change = np.clip(change, -limit, limit)[:, None]  # (M, 1): one candidate each
-        rate = np.radians(_uniform(rng, s.spontaneous_turn_rate_deg_s, (len(idx), 1)))
+        """Turn by a drawn moderate angle, to a drawn side (more often the side with more open
+        water), or failing that to the other side, or by half the angle (no less than the smallest
+        size) either way: the first
+        of these whose path and a straight run of the look-ahead after it stay in the steering
+        box. A fish with none of them free swims straight on."""
+        s, rng, m = self.style, self._rng, len(idx)
+        size = np.radians(_uniform(rng, s.spontaneous_turn_deg, m))
+        # The open side: towards the middle of the tank seen from the fish (left is positive).
+        middle = 0.5 * (self._soft_lower[idx] + self._soft_upper[idx])
+        towards_middle = wrap_angle(heading_towards(self._position[idx], middle) - self._psi[idx])
+        side = np.where(towards_middle >= 0.0, 1.0, -1.0)
+        side = np.where(rng.random(m) < s.open_side_preference, side, -side)
+        half = np.maximum(0.5 * size, math.radians(s.spontaneous_turn_deg[0]))
+        change = side[:, None] * np.stack([size, -size, half, -half], axis=1)  # (M, 4)
+        rate = np.radians(_uniform(rng, s.spontaneous_turn_rate_deg_s, (m, 1)))
         clearance = self._turn_clearance(idx, turn_shape(change), change, rate, reach[idx])
-        keep = (clearance >= 0.0) & (np.abs(change) >= math.radians(s.min_turn_deg))
-        keep = keep[:, 0]
-        self._begin_turns(idx[keep], change[keep, 0], rate[keep, 0])
+        free = clearance >= 0.0
+        turn = free.any(axis=1)
+        first = np.argmax(free, axis=1)[turn]
+        self._begin_turns(idx[turn], change[turn, first], rate[turn, 0])
 
-    def _start_avoid_turns(self, idx: np.ndarray, reach: np.ndarray) -> None:
-        """Turn by the smallest candidate angle, at the gentlest candidate rate, whose path and
-        a straight run after it of twice the look-ahead stay in the steering box (one turn, not
-        a zigzag of small ones); failing that, a run of the look-ahead; failing that, by the
-        angle and rate that keep farthest from the walls."""
-        s = self.style
-        m = len(idx)
-        base_rate = np.radians(_uniform(self._rng, s.avoid_turn_rate_deg_s, m))
-        # Candidates (M, C), gentlest rate first and within it the smallest angle first.
+    def _start_avoid_turns(self, idx: np.ndarray, reach: np.ndarray, room: np.ndarray) -> None:
+        """Turn by just what frees the way ahead.
+
+        Fish ``idx`` (M,) take the smallest heading change on a shifted grid of sizes (either
+        side, the side tried first drawn), at the gentlest of the candidate rates, whose path
+        and a straight run of ``room`` (K,) m after it stay in the steering box; failing that,
+        the first whose path and a run of ``reach`` (K,) m do; failing that, the one that
+        keeps farthest from the walls. Near a long wall that is the turn that brings the fish
+        along it; only a wall dead ahead with no room to either side forces a U-turn.
+        Avoidance turns brake: their beats do not speed the fish up, so their paths are
+        planned at the present speed.
+        """
+        s, rng, m = self.style, self._rng, len(idx)
+        base_rate = np.radians(_uniform(rng, s.avoid_turn_rate_deg_s, m))
+        table = rng.integers(0, len(self._avoid_changes), m)  # grid shift and first side
+        change = self._avoid_changes[table]  # (M, C)
         rate = base_rate[:, None] * self._avoid_factors
-        runs = np.stack([reach[idx], 2.0 * reach[idx]])  # (2, M)
-        clearance = self._turn_clearance(idx, self._avoid_shapes, self._avoid_changes, rate, runs)
+        runs = np.stack([reach[idx], room[idx]])  # (2, M)
+        speed = self._speed[idx]
+        shape = self._avoid_shapes[table].transpose(1, 0, 2)  # (S, M, C)
+        clearance = self._turn_clearance(idx, shape, change, rate, runs, speed)
         safe, roomy = clearance[0] >= 0.0, clearance[1] >= 0.0
-        best = np.where(
-            roomy.any(axis=1),
-            np.argmax(roomy, axis=1),
-            np.where(safe.any(axis=1), np.argmax(safe, axis=1), np.argmax(clearance[0], axis=1)),
+        # Either side, when the turns each way that free the way differ by little: the side
+        # tried first (drawn) then wins, so that a fish along a wall does not circle the tank
+        # the same way round for ever.
+        size = np.abs(change)
+        smallest = np.where(roomy, size, np.inf).min(axis=1, keepdims=True)
+        first_side = roomy & self._avoid_first_side & (size <= smallest + self._side_tolerance)
+        fallback = np.where(
+            safe.any(axis=1), np.argmax(safe, axis=1), np.argmax(clearance[0], axis=1)
         )
-        self._begin_turns(idx, self._avoid_changes[0, best], rate[np.arange(m), best])
+        best = np.where(
+            first_side.any(axis=1),
+            np.argmax(first_side, axis=1),
+            np.where(roomy.any(axis=1), np.argmax(roomy, axis=1), fallback),
+        )
+        # Now and then the fish turns on past what frees the way, out into open water rather
+        # than along the wall: the largest roomy turn to the same side within a drawn extra.
+        pick = np.arange(m)
+        chosen = change[pick, best]
+        extra = np.radians(_uniform(rng, (0.0, s.avoid_overshoot_deg), m))
+        extra *= rng.random(m) < s.avoid_overshoot_probability
+        further = roomy & (change * chosen[:, None] > 0.0)
+        further &= size <= np.minimum(np.abs(chosen) + extra, self._overshoot_limit)[:, None]
+        best = np.where(further.any(axis=1), np.argmax(np.where(further, size, -1.0), axis=1), best)
+        self._begin_turns(idx, change[pick, best], rate[pick, best])
+        # The turn's beats turn the fish without speeding it up.
+        self._steady_speed[idx] = np.minimum(self._steady_speed[idx], speed)
 
     def _turn_clearance(
         self,
@@ -443,14 +544,17 @@ class Swimmer:
         change: np.ndarray,
         rate: np.ndarray,
         reach: np.ndarray,
+        speed: np.ndarray | None = None,
     ) -> np.ndarray:
         """How far (M, C) m candidate turns of fish ``idx`` (M,) keep G inside the steering box
         (negative: they leave it). ``shape`` (S, M or 1, C) complex and ``change`` (M or 1, C) rad
         describe the turns, ``rate`` (M, 1 or C) rad/s their mean yaw rate; each is followed by
         a straight run of ``reach`` (M,) m, or several at once with ``reach`` (R, M), giving
-        (R, M, C). The path is swum at the faster of the present speed and the burst's steady
-        speed."""
-        speed = np.maximum(self._speed[idx], self._steady_speed[idx])[:, None]
+        (R, M, C). The path is swum at ``speed`` (M,) m/s, by default the faster of the present
+        speed and the burst's steady speed."""
+        if speed is None:
+            speed = np.maximum(self._speed[idx], self._steady_speed[idx])
+        speed = speed[:, None]
         duration = np.maximum(np.abs(change) / rate, MIN_TURN_S)
         return turn_clearance(
             self._position[idx],
@@ -474,6 +578,7 @@ class Swimmer:
         self._turn_duration[idx] = duration
         self._turn_start_psi[idx] = self._psi[idx]
         self._turn_change[idx] = change
+        self._free_speed[idx] = self._steady_speed[idx]
         turn_end = self._beat[idx] + duration * self._frequency[idx]
         self._fade_start[idx] = np.maximum(self._fade_start[idx], turn_end)
 
@@ -488,16 +593,28 @@ class Swimmer:
         poses[:, A0 : A3 + 1] = bends.T
 
 
-def _check_tank_fits(tank: Tank, longest: float) -> None:
-    """One line unless the tank leaves the longest fish room to turn.
+ROOM_LENGTHS = (1.6, 2.0, 1.5)
+"""Body lengths of the longest fish that a tank needs across its shorter side, along its longer
+side, and high. G keeps half a body length from every wall, and a U-turn between the long
+walls needs about a body length more; with less, fish were seen to push over their margin."""
 
-    G keeps half a body length from every wall, and a U-turn sweeps about two thirds of a body
-    length sideways: the tank needs 2 body lengths across one way, 3 the other (room to come
-    out of a turn), and 1.5 high. Smaller tanks were seen to push fish over their margin.
+
+def _check_tank_fits(tank: Tank, body_length: float, longest_factor: float) -> None:
+    """One line unless the tank leaves the longest fish room to turn (:data:`ROOM_LENGTHS`).
+
+    ``longest_factor`` is how much longer than ``body_length`` the longest fish may be.
     """
     short, long = sorted((tank.width, tank.depth))
-    if short < 2.0 * longest or long < 3.0 * longest or tank.height < 1.5 * longest:
+    across, along, high = ROOM_LENGTHS
+    fits = min(short / across, long / along, tank.height / high) / longest_factor
+    if body_length > fits:
+        # Rounded down to three digits, so that the length the message offers does fit.
+        unit = 10.0 ** (math.floor(math.log10(fits)) - 2)
+        fits = math.floor(fits / unit) * unit
+        longest = body_length * longest_factor
+        varied = f" (up to {longest:.3g} m with the variation)" if longest_factor > 1.0 else ""
         raise AquariumError(
-            f"tank {tank.width:g}x{tank.height:g}x{tank.depth:g} m is too small for fish up to "
-            f"{longest:.3g} m long: it needs 2 and 3 body lengths across and 1.5 high"
+            f"tank {tank.width:g}x{tank.height:g}x{tank.depth:g} m is too small for fish of "
+            f"{body_length:g} m{varied}: they need {across:g} body lengths across, {along:g} "
+            f"along and {high:g} high; at most {fits:.3g} m fits"
         )
