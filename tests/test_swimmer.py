@@ -319,10 +319,67 @@ def test_fish_stay_inside_other_tanks(tank):
     assert np.all((g >= tank.lower + margin) & (g <= tank.upper - margin))
 
 
+@pytest.mark.parametrize("length", [0.05, 0.25])
+def test_small_and_large_fish_swim_inside_the_default_tank(length):
+    swimmer = Swimmer(20, body_length=length, fps=FPS, seed=2)
+    g = swimmer.run(2000)[:, :, :3]
+    margin = 0.5 * swimmer.lengths[None, :, None]
+    assert np.all((g >= DEFAULT_TANK.lower + margin) & (g <= DEFAULT_TANK.upper - margin))
+    # ...and they swim: tens of body lengths each, over a good part of the tank's length.
+    path = np.linalg.norm(np.diff(g, axis=0), axis=-1).sum(axis=0)
+    assert np.all(path > 30.0 * swimmer.lengths)
+    room = DEFAULT_TANK.width - swimmer.lengths
+    assert np.all(np.ptp(g[:, :, 0], axis=0) > 0.3 * room)
+
+
 def test_a_tank_too_small_for_the_fish_is_refused_in_one_line():
     with pytest.raises(AquariumError, match="too small") as err:
         Swimmer(3, tank=Tank(0.4, 0.3, 0.4), body_length=0.2)
     assert "\n" not in str(err.value)
+    # The message offers a length that fits, and that length does fit.
+    with pytest.raises(AquariumError, match=r"at most ([0-9.]+) m fits") as err:
+        Swimmer(3, body_length=0.3)
+    fits = float(str(err.value).rsplit("at most ", 1)[1].split(" ")[0])
+    assert 0.25 <= fits < 0.3
+    Swimmer(3, body_length=fits)
+
+
+# -- the start ------------------------------------------------------------------------------------
+
+
+def test_fish_start_spread_over_the_tank_apart_and_out_of_step():
+    swimmer = Swimmer(10, seed=0)
+    first = swimmer.poses  # frame 0, before any step
+    g = first[:, :3]
+    margin = 0.5 * swimmer.lengths[:, None]
+    assert np.all((g >= DEFAULT_TANK.lower + margin) & (g <= DEFAULT_TANK.upper - margin))
+    apart = np.linalg.norm(g[:, None] - g[None, :], axis=-1)[np.triu_indices(10, 1)]
+    assert apart.min() > 0.03  # metres between any two G
+    # Spread: over most of the tank's length, both halves of its depth and height.
+    room = DEFAULT_TANK.size - 2 * margin.max()
+    assert np.ptp(g[:, 0]) > 0.6 * room[0]
+    assert np.ptp(g[:, 1]) > 0.4 * room[1] and np.ptp(g[:, 2]) > 0.4 * room[2]
+    # Headings of all sorts (not all along one axis), and not all beating in step: some fish
+    # start mid-beat (bent), some gliding (straight), at different phases.
+    heading = first[:, 3]
+    assert np.abs(np.mean(np.exp(1j * heading))) < 0.6
+    bent = np.abs(first[:, 5:9]).max(axis=1) > np.radians(BASIC_DEG)
+    assert 2 <= bent.sum() <= 8
+    assert len(np.unique(np.round(first[bent, 8], 6))) == bent.sum()
+    poses = swimmer.run(60)
+    first_beat = np.argmax(np.abs(poses[:, :, 8]) > np.radians(BASIC_DEG), axis=0)
+    assert len(np.unique(first_beat)) >= 5
+    # The first step goes on from frame 0 without a jump.
+    assert np.abs(np.degrees(poses[0, :, 5:9] - first[:, 5:9])).max() < 20.0
+    assert np.linalg.norm(poses[0, :, :3] - g, axis=-1).max() < 0.02
+
+
+def test_many_fish_start_apart():
+    swimmer = Swimmer(200, body_length=0.05, seed=4)
+    g = swimmer.poses[:, :3]
+    apart = np.linalg.norm(g[:, None] - g[None, :], axis=-1)
+    np.fill_diagonal(apart, np.inf)
+    assert apart.min() > 0.2 * swimmer.lengths.max()
 
 
 # -- continuity, determinism, the API -----------------------------------------------------------
