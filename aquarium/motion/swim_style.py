@@ -64,7 +64,7 @@ class SwimStyle:
     spontaneous_turn_rate_deg_s: Range = (70.0, 160.0)
     """Mean yaw rate of a turn; the rate follows a raised cosine peaking at twice the mean."""
     avoid_turn_rate_deg_s: Range = (150.0, 220.0)
-    avoid_rate_factors: tuple[float, ...] = (1.0, 1.4, 1.8)
+    avoid_rate_factors: tuple[float, ...] = (1.0, 1.6)
     """A turn away from a wall tries these multiples of its drawn rate, gentlest first."""
     avoid_side_tolerance_deg: float = 40.0
     """A turn away from a wall goes to a drawn side if that costs at most this much more turn."""

@@ -527,12 +527,15 @@ class Swimmer:
         # Now and then the fish turns on past what frees the way, out into open water rather
         # than along the wall: the largest roomy turn to the same side within a drawn extra.
         pick = np.arange(m)
-        chosen = change[pick, best]
         extra = np.radians(_uniform(rng, (0.0, s.avoid_overshoot_deg), m))
-        extra *= rng.random(m) < s.avoid_overshoot_probability
-        further = roomy & (change * chosen[:, None] > 0.0)
-        further &= size <= np.minimum(np.abs(chosen) + extra, self._overshoot_limit)[:, None]
-        best = np.where(further.any(axis=1), np.argmax(np.where(further, size, -1.0), axis=1), best)
+        over = np.flatnonzero(rng.random(m) < s.avoid_overshoot_probability)
+        if over.size:
+            chosen = change[over, best[over]]
+            further = roomy[over] & (change[over] * chosen[:, None] > 0.0)
+            limit = np.minimum(np.abs(chosen) + extra[over], self._overshoot_limit)
+            further &= size[over] <= limit[:, None]
+            largest = np.argmax(np.where(further, size[over], -1.0), axis=1)
+            best[over] = np.where(further.any(axis=1), largest, best[over])
         self._begin_turns(idx, change[pick, best], rate[pick, best])
         # The turn's beats turn the fish without speeding it up.
         self._steady_speed[idx] = np.minimum(self._steady_speed[idx], speed)
