@@ -3,7 +3,9 @@
 Times ``step()`` for 1, 100 and 1000 fish in the default tank (0.2 m fish, and 0.05 m fish for
 1000 as the render benchmark uses), best and median of several repeats. Also measures, from the
 output of 20 fish over 100 s, the share of frames in basic posture, the mean speed in body
-lengths per second and the closest approach of G to the margin. Prints ONE JSON line.
+lengths per second, the closest approach of G to the margin, and what the segmentation makes of
+it: the median and quartiles of the turn sizes, the share of U-turns (>= 120 degrees) among the
+turns and of accelerations among the vibrations. Prints ONE JSON line.
 
     python benchmarks/swimmer.py [--frames 300] [--repeats 5]
 """
@@ -17,7 +19,9 @@ import time
 
 import numpy as np
 
+from aquarium.motion.segmentation import segment_track
 from aquarium.motion.swimmer import Swimmer
+from aquarium.pose import PoseTrack
 from aquarium.tank import DEFAULT_TANK
 
 CASES = {"1": (1, 0.2), "100": (100, 0.2), "1000": (1000, 0.2), "1000_small": (1000, 0.05)}
@@ -46,7 +50,18 @@ def behaviour() -> dict:
         poses[:, :, :3] - (DEFAULT_TANK.lower + swimmer.margins[None, :, None]),
         (DEFAULT_TANK.upper - swimmer.margins[None, :, None]) - poses[:, :, :3],
     )
+    n_frames, k = poses.shape[:2]
+    frame = np.repeat(np.arange(n_frames), k)
+    fish = {"fish": np.tile(np.arange(k), n_frames)}
+    track = PoseTrack(poses.reshape(-1, 9), frame / swimmer.fps, frame, fish)
+    segments = segment_track(track, "swum.csv").segments
+    turns = np.array([abs(s.poses[-1, 3]) for s in segments if s.label.endswith("_turn")])
+    turns = np.degrees(turns)
+    accelerations = sum(s.label == "acceleration" for s in segments)
     return {
+        "turn_deg_quartiles": [round(float(q), 1) for q in np.percentile(turns, [25, 50, 75])],
+        "u_turn_share": round(float(np.mean(turns >= 120.0)), 3),
+        "acceleration_share": round(accelerations / (accelerations + len(turns)), 3),
         "basic_posture_share": round(float(basic.mean()), 3),
         "speed_body_lengths_per_s": round(float((speed / swimmer.lengths).mean()), 3),
         "closest_to_margin_body_lengths": round(

@@ -12,10 +12,17 @@ for the video extractor, so it follows what filmed carp do rather than a sine wa
   then exactly zero, with no flicker in and out at the edges) and the speed decays under drag,
   for at least a few frames.
 - Turns: the heading follows a raised-cosine yaw rate while the bends carry a bias to the turn's
-  side, proportional to the yaw rate (a fish turning left bends into a C to its left).
+  side, proportional to the yaw rate (a fish turning left bends into a C to its left). Away from
+  walls a burst now and then turns of its own accord by a moderate angle (25-95 degrees).
 - Depth: a goal height reached by pitching, which levels off at the goal.
-- Walls: a fish that would leave its box within a short look-ahead turns towards a safe heading
-  (:mod:`aquarium.motion.swim_steering`); positions are never clamped.
+- Walls, as carp in a tank meet them: a burst fades into a glide before the wall instead of
+  turning inside it, and the burst after that glide turns by just what frees the way ahead
+  (along the wall, or now and then a little further into open water); only a wall dead ahead
+  with no room to either side forces a U-turn. A fish about to leave its box within a short
+  look-ahead turns there and then (:mod:`aquarium.motion.swim_steering`); positions are never
+  clamped.
+- Start: spread over the tank and apart (:mod:`aquarium.motion.swim_start`), facing open water,
+  about half of them mid-burst, so that the school does not beat in step.
 
 All state is arrays over fish; :meth:`Swimmer.step` has no Python loop over fish.
 """
