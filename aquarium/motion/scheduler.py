@@ -50,6 +50,8 @@ WALL_MARGIN_BODY_LENGTHS = 0.3
 # Random picks per fish before the exhaustive search over all its successors (a pick is
 # allowed about one time in three in the benchmark's crowded tank, so 6 leave ~1 fish in 10).
 REJECTION_DRAWS = 6
+# Moves tested in the second round for a fish whose first draws all failed (see _choose_any).
+SEARCH_MOVES = 32
 START_TRIES = 200
 # Pitches (rad) closer to zero than this have no sign worth continuing: either move will do.
 PITCH_TIE_RAD = np.radians(0.5)
@@ -316,7 +318,7 @@ class Scheduler:
         ``REJECTION_DRAWS`` uniform picks per fish are tested together and the first allowed
         one is taken, which is uniform over the successors whose preferred move is allowed (as
         round-by-round rejection is) at the cost of one table test instead of one per round.
-        Fish whose picks all fail take a uniform random allowed move among all their moves.
+        Fish whose picks all fail go to a second round (:meth:`_choose_any`).
         """
         db = self.database
         n = len(fish)
@@ -340,8 +342,40 @@ class Scheduler:
         chosen = moves[np.arange(n), ok.argmax(axis=1)]
         rest = np.flatnonzero(~ok.any(axis=1))
         if len(rest):
-            options, allowed = self.options(fish[rest], speed_bin[rest])
-            chosen[rest] = self.pick_allowed(fish[rest], speed_bin[rest], options, allowed)
+            chosen[rest] = self._choose_any(fish[rest], speed_bin[rest])
+        return chosen
+
+    def _choose_any(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
+        """A uniform random allowed move (n,) of either kind, for fish whose preferred picks
+        all failed (near the glass, where few moves are allowed).
+
+        A bin with at most ``SEARCH_MOVES`` moves is searched whole. In a larger one (captured
+        libraries have hundreds of segments per bin, too many to test for every such fish)
+        ``SEARCH_MOVES`` uniform draws with replacement are tested and the first allowed one is
+        taken, which is again uniform over the allowed moves. A fish with nothing found takes
+        a recovery move (:meth:`_fallback`), which the rule guarantees.
+        """
+        db = self.database
+        n_moves = 2 * (db.bin_start[speed_bin + 1] - db.bin_start[speed_bin])
+        chosen = np.empty(len(fish), dtype=np.int64)
+        small = n_moves <= SEARCH_MOVES
+        if small.any():
+            # Small bins' moves all lie in the first SEARCH_MOVES columns of the table.
+            options = self.successors[speed_bin[small], :SEARCH_MOVES]
+            ok = self._candidates_allowed(fish[small], np.where(options >= 0, options, 0))
+            chosen[small] = self.pick_allowed(fish[small], speed_bin[small], options,
+                                              ok & (options >= 0))
+        big = np.flatnonzero(~small)
+        if len(big):
+            f, b = fish[big], speed_bin[big]
+            draw = (self.rng.random((len(big), SEARCH_MOVES)) * n_moves[big, None]).astype(np.int64)
+            moves = self.successors[b[:, None], draw]
+            ok = self._candidates_allowed(f, moves)
+            pick = moves[np.arange(len(big)), ok.argmax(axis=1)]
+            none = np.flatnonzero(~ok.any(axis=1))
+            if len(none):
+                pick[none] = self._fallback(f[none], b[none], moves[none])
+            chosen[big] = pick
         return chosen
 
     def options(self, fish: np.ndarray, speed_bin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

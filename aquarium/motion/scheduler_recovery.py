@@ -60,12 +60,14 @@ CYCLE_CANDIDATES = 24
 CYCLE_BUDGET = 20_000
 # A segment turning less than this (rad) counts as straight when shortlisting.
 STRAIGHT_RAD = np.radians(5.0)
-# Orbit phases kept per speed bin and turning side (left / right): with both parities, at most
-# 2 * 2 * ORBITS_PER_SIDE recovery paths per bin.
-ORBITS_PER_SIDE = 2
+# Orbit phases kept per speed bin and side of the centre (left / right): with both parities,
+# at most 2 * 2 * ORBITS_PER_SIDE recovery paths per bin.
+ORBITS_PER_SIDE = 1
 # Recovery paths kept per speed bin (the union over them decides "recoverable"); more paths
 # allow more moves near the glass, each costs one box per (segment, sector) in the move table.
-MAX_PATHS = 8
+# Measured on the swimmer-derived default library: 8 paths allow 0.61 of random moves from
+# random states, 4 paths 0.59, at half the memory read per test; so 4.
+MAX_PATHS = 4
 
 
 @dataclass
@@ -405,7 +407,8 @@ def build_paths(
         return memo[b]
 
     per_bin = [paths_of(b) for b in range(n_bins)]
-    width = max(1, max(len(p) for p in per_bin))
+    # Always max_paths slots (unfilled ones -1): the move test packs a state's P answers.
+    width = max(max_paths, max(len(p) for p in per_bin))
     n_points = max([len(points) for paths in per_bin for _, points, _ in paths] or [1])
     first = np.full((n_bins, width), -1, dtype=np.int64)
     points = np.zeros((n_bins, width, n_points, 3))

@@ -115,13 +115,13 @@ class SectorBounds:
 
     Attributes
     ----------
-    table : (6, P, C * J) float32; column ``c * J + j`` holds segment c in sector j, rows 0-2
-        the box's lower corner (x, y, z) and rows 3-5 its upper corner negated, so that a box
-        fits when ``scale * table >= room`` in all six rows (see :func:`move_allowed`). Laid
-        out so that a lookup gathers long contiguous rows and the test reduces over the leading
-        axes, which numpy does far faster than over a short last axis. Values are rounded
-        outwards from float64 (so still conservative); a path slot the bin does not fill holds
-        -inf, which never fits.
+    table : (C * J, 6, P) float32; row ``c * J + j`` holds segment c in sector j, its rows 0-2
+        the boxes' lower corners (x, y, z) and rows 3-5 their upper corners negated, so that a
+        box fits when ``scale * table >= room`` in all six (see :func:`move_allowed`). Laid out
+        so that one lookup reads one contiguous block (6 P floats): a captured library's table
+        is megabytes, and random lookups into it are bound by memory, not arithmetic. Values
+        are rounded outwards from float64 (so still conservative); a path slot the bin does
+        not fill holds -inf, which never fits.
     n_sectors : J.
     """
 
@@ -179,7 +179,7 @@ def sector_bounds(
         corners = np.concatenate([lo, -hi], axis=-1).transpose(0, 2, 1, 3)  # (n, J, P, 6)
         valid = paths.first[b] >= 0  # (n, P): a path slot the bin fills
         boxes[c] = np.where(valid[:, None, :, None], _round_down(corners), np.float32(-np.inf))
-    table = boxes.reshape(-1, n_paths, 6).transpose(2, 1, 0)
+    table = boxes.reshape(-1, n_paths, 6).transpose(0, 2, 1)
     return SectorBounds(np.ascontiguousarray(table), n_sectors)
 
 
@@ -227,12 +227,22 @@ def move_allowed(
     n = len(sector)
     trailing = (1,) * (move.ndim - 1)
     column = move_segment(move) * bounds.n_sectors + sector.reshape(n, *trailing)
-    boxes = np.take(bounds.table, column, axis=2)  # (6, P, n, ...)
-    need = _round_up(room / scale).reshape(6, 1, n, *trailing)
-    fits = boxes >= need
+    boxes = np.take(bounds.table, column, axis=0)  # (n, ..., 6, P)
+    need = _round_up(room / scale).T.reshape(n, *trailing, 6)
+    # The six rows one by one (numpy reduces a short inner axis slowly); x and z first.
+    fits = boxes[..., 0, :] >= need[..., 0, None]
+    for row in (2, 3, 5):
+        fits &= boxes[..., row, :] >= need[..., row, None]
     mirrored = move_mirrored(move)
-    if mirrored.any():
-        low, high = need[1], need[4]  # (1, n, ...)
-        fits[1] = boxes[1] >= np.where(mirrored, high, low)
-        fits[4] = boxes[4] >= np.where(mirrored, low, high)
-    return np.logical_and.reduce(fits, axis=0).any(axis=0)
+    low = np.where(mirrored, need[..., 4], need[..., 1])[..., None]
+    high = np.where(mirrored, need[..., 1], need[..., 4])[..., None]
+    fits &= boxes[..., 1, :] >= low
+    fits &= boxes[..., 4, :] >= high
+    word = _WORDS.get(fits.shape[-1])
+    if word is not None:
+        # P booleans are one P-byte word: "any path fits" without a slow short-axis reduce.
+        return np.ascontiguousarray(fits).view(word)[..., 0] != 0
+    return fits.any(axis=-1)
+
+
+_WORDS = {1: np.uint8, 2: np.uint16, 4: np.uint32, 8: np.uint64}
