@@ -1,4 +1,9 @@
-"""``aquarium synth``: chain library segments into pose tracks for K fish (paper 4.2, 5)."""
+"""``aquarium synth``: chain library segments into pose tracks for K fish (paper 4.2, 5).
+
+Without ``--library`` the packaged default library is used (``aquarium/assets/
+default-library.json``, segmented from the procedural swimmer until a library extracted from
+video exists; see tools/build_default_library.py).
+"""
 
 from __future__ import annotations
 
@@ -13,6 +18,7 @@ from aquarium.fileio import check_writable
 from aquarium.motion.library import read_library
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.steering import PLANNERS
+from aquarium.motion.synthetic_library import DEFAULT_LIBRARY_ASSET, read_default_library
 from aquarium.pose import write_poses
 from aquarium.tank import Tank
 
@@ -38,7 +44,10 @@ def parse_points(text: str) -> np.ndarray:
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("synth", help="synthesise fish motion from a segment library")
-    parser.add_argument("--library", required=True, help="library.json")
+    parser.add_argument(
+        "--library", default=None,
+        help=f"library.json (default: the packaged {DEFAULT_LIBRARY_ASSET})",
+    )
     parser.add_argument("--frames", required=True, type=_args.positive_int)
     parser.add_argument("--seed", required=True, type=int)
     parser.add_argument("--out", required=True, help="output poses.csv")
@@ -54,7 +63,7 @@ def register(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     check_writable(args.out)
-    library = read_library(args.library)
+    library = read_library(args.library) if args.library is not None else read_default_library()
     tank = Tank(*args.tank)
     points = parse_points(args.control_points) if args.control_points is not None else None
     start = _point(args.start, "--start") if args.start is not None else None

@@ -16,11 +16,17 @@ most change depth a little.
 
 from __future__ import annotations
 
+from importlib import resources
+
 import numpy as np
 
-from aquarium.motion.library import Segment, SegmentLibrary
+from aquarium.motion.library import Segment, SegmentLibrary, read_library
 from aquarium.pose import A0, GX, GY, GZ, RY, RZ, PoseTrack
 from aquarium.tank import DEFAULT_TANK, Tank
+
+# The library `aquarium synth` and the benchmarks use when none is given, inside the package
+# (built by tools/build_default_library.py from swum_library).
+DEFAULT_LIBRARY_ASSET = "default-library.json"
 
 FPS = 30.0
 BODY_LENGTH_M = 0.1
@@ -167,3 +173,11 @@ def swum_library(
         n_speed_bins=n_speed_bins,
         body_length_m=body_length_m,
     )
+
+
+def read_default_library() -> SegmentLibrary:
+    """The packaged default library (``aquarium/assets/default-library.json``), found through
+    importlib.resources so that it works from a wheel as well as from a checkout."""
+    resource = resources.files("aquarium") / "assets" / DEFAULT_LIBRARY_ASSET
+    with resources.as_file(resource) as path:
+        return read_library(path)
