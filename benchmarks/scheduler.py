@@ -1,7 +1,11 @@
 """Time per frame to advance 10, 1 000 and 10 000 fish; prints one JSON line.
 
-Also reports ``fallbacks``: selections, over all runs, where not even a recovery path fitted
-(the scheduler's last resort, which the tank rule should never need; expected 0).
+The main figures are for the packaged default library (``aquarium/assets/default-library.json``,
+segmented from the procedural swimmer: real-looking motion; built the same way in memory if the
+asset is missing), named by ``library``; ``constructed`` repeats them for the hand-constructed
+test library. ``fallbacks`` counts selections, over all runs, where not even a recovery path
+fitted (the scheduler's last resort, which the tank rule should never need; expected 0), and
+``recoveries`` those where no random choice passed the table test and a recovery path was taken.
 """
 
 from __future__ import annotations
@@ -11,14 +15,27 @@ import time
 
 import numpy as np
 
+from aquarium.errors import AquariumError
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
-from aquarium.motion.synthetic_library import constructed_library
+from aquarium.motion.synthetic_library import (
+    DEFAULT_LIBRARY_ASSET,
+    constructed_library,
+    read_default_library,
+    swum_library,
+)
 
 
-def main() -> None:
-    graph = build_graph(constructed_library())
-    result, fallbacks = {}, 0
+def default_library():
+    """The packaged default library and its name, or the same library built in memory."""
+    try:
+        return read_default_library(), DEFAULT_LIBRARY_ASSET
+    except AquariumError:
+        return swum_library(), "swum_library() (asset missing)"
+
+
+def measure(graph) -> dict:
+    result, fallbacks, recoveries = {}, 0, 0
     for k in (10, 1000, 10000):
         s = Scheduler(graph, k, seed=1)
         for _ in range(200):  # warm-up: spread the fish over their segments
@@ -30,8 +47,17 @@ def main() -> None:
             times.append(time.perf_counter() - t)
         result[str(k)] = round(float(np.median(times)) * 1e3, 4)
         fallbacks += s.fallbacks
-    print(json.dumps({"benchmark": "scheduler", "ms_per_frame": result,
-                      "segments": int(s.database.n_segments), "fallbacks": fallbacks}))
+        recoveries += s.recoveries
+    return {"ms_per_frame": result, "segments": int(s.database.n_segments),
+            "fallbacks": fallbacks, "recoveries": recoveries}
+
+
+def main() -> None:
+    library, name = default_library()
+    main_figures = measure(build_graph(library))
+    constructed = measure(build_graph(constructed_library()))
+    print(json.dumps({"benchmark": "scheduler", **main_figures, "library": name,
+                      "constructed": constructed}))
 
 
 if __name__ == "__main__":

@@ -1,28 +1,54 @@
-"""Frames to visit fixed control-point sets, greedy vs lookahead; prints one JSON line."""
+"""Frames to visit fixed control-point sets, greedy vs lookahead; prints one JSON line.
+
+The main figures are for the packaged default library (segmented from the procedural swimmer;
+see benchmarks/scheduler.py), named by ``library``; ``constructed`` repeats them for the
+hand-constructed test library.
+"""
 
 from __future__ import annotations
 
 import json
 
+from aquarium.errors import AquariumError
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.steering_sets import CONTROL_SETS, START, frames_to_visit
-from aquarium.motion.synthetic_library import constructed_library
+from aquarium.motion.synthetic_library import (
+    DEFAULT_LIBRARY_ASSET,
+    constructed_library,
+    read_default_library,
+    swum_library,
+)
 
 
-def main() -> None:
-    graph = build_graph(constructed_library())
-    frames, reached = {}, True
+def default_library():
+    """The packaged default library and its name, or the same library built in memory."""
+    try:
+        return read_default_library(), DEFAULT_LIBRARY_ASSET
+    except AquariumError:
+        return swum_library(), "swum_library() (asset missing)"
+
+
+def measure(graph) -> dict:
+    frames, reached, fallbacks = {}, True, 0
     for planner in ("greedy", "lookahead"):
         total = 0
         for i, points in enumerate(CONTROL_SETS):
             s = Scheduler(graph, 1, seed=10 + i, start=START)
             total += frames_to_visit(s, points, planner)
             reached &= bool(s.target[0] == -1)
+            fallbacks += s.fallbacks
         frames[planner] = total
-    print(json.dumps({"benchmark": "steering", "frames": frames,
-                      "ratio": round(frames["lookahead"] / frames["greedy"], 4),
-                      "all_reached": reached}))
+    return {"frames": frames, "ratio": round(frames["lookahead"] / frames["greedy"], 4),
+            "all_reached": reached, "fallbacks": fallbacks}
+
+
+def main() -> None:
+    library, name = default_library()
+    main_figures = measure(build_graph(library))
+    constructed = measure(build_graph(constructed_library()))
+    print(json.dumps({"benchmark": "steering", **main_figures, "library": name,
+                      "constructed": constructed}))
 
 
 if __name__ == "__main__":
