@@ -10,9 +10,12 @@ chooses among the moves (successors, as captured or mirrored vertically) the tan
   circling a point it keeps overshooting), the earliest arrival winning when several arrive.
 - ``lookahead``: a beam search ``depth`` segments deep over the graph. A chain that passes
   within the radius at any of its frames scores the frame it arrives at; any other chain an
-  estimated arrival time from its end, ``t + max(d_xz / v + |bearing| / w, |d_y| / c)``
+  estimated arrival time from its end, ``t + k max(d_xz / v + |bearing| / w, |d_y| / c)``
   (frames so far; horizontal distance over the typical speed plus heading error over the best
-  turn rate; or the height still to climb over the best climb rate, whichever is longer).
+  turn rate; or the height still to climb over the best climb rate, whichever is longer). The
+  estimate is optimistic (straight line, best rates), so it is weighted by
+  ``k = ESTIMATE_WEIGHT`` > 1: a chain that really arrives beats one that only promises to
+  arrive a little earlier.
   The first segment of the best chain is taken, and the search is redone at the next
   segment end. The estimate can be optimistic for a point close to the glass, where the tank
   rule leaves only a narrow approach: the deterministic search then repeats the same near
@@ -31,6 +34,10 @@ from aquarium.pose import POSITION, RY, wrap_angle
 PLANNERS = ("lookahead", "greedy")
 LOOKAHEAD_DEPTH = 3
 LOOKAHEAD_BEAM = 8
+# Weight of the optimistic remaining-time estimate (see the module docstring). Measured on the
+# benchmark's point sets: 1.0 -> lookahead 3314 / 997 frames (constructed / swimmer-derived
+# default library), 1.25 -> 2689 / 975, 1.5 and 2.0 no better.
+ESTIMATE_WEIGHT = 1.25
 # A lookahead fish still seeking the same point after this many frames (30 s at 30 fps, three
 # times a typical lookahead leg of the benchmark sets, ~300 frames) plans greedily.
 STALL_FRAMES = 900
@@ -157,7 +164,8 @@ class Steering:
             end_t = elapsed[rows] + db.length[move_segment(seg)] - 1
             ahead = np.hypot(to_target[:, -1, 0], to_target[:, -1, 2]) / scale_step[f]
             climb = np.abs(to_target[:, -1, 1]) / (self.climb_rate * sched.scale[f])
-            eta = end_t + np.maximum(ahead + bearing[:, -1] / self.turn_rate, climb)
+            rest = np.maximum(ahead + bearing[:, -1] / self.turn_rate, climb)
+            eta = end_t + ESTIMATE_WEIGHT * rest
             t_arrive = elapsed[rows] + first
             score = np.where(arrived, t_arrive, eta)
             chain_first = np.where(level == 0, seg, first_seg[rows])
