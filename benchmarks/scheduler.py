@@ -1,11 +1,13 @@
 """Time per frame to advance 10, 1 000 and 10 000 fish; prints one JSON line.
 
-The main figures are for the packaged default library (``aquarium/assets/default-library.json``,
-segmented from the procedural swimmer: real-looking motion; built the same way in memory if the
-asset is missing), named by ``library``; ``constructed`` repeats them for the hand-constructed
-test library. ``fallbacks`` counts selections, over all runs, where not even a recovery path
-fitted (the scheduler's last resort, which the tank rule should never need; expected 0), and
-``recoveries`` those where no random choice passed the table test and a recovery path was taken.
+The main figures are for the hand-constructed test library (comparable with earlier runs);
+``default_library`` repeats them for the packaged default library
+(``aquarium/assets/default-library.json``, segmented from the procedural swimmer: captured-like
+motion with short segments, so more fish choose a next segment each frame; built the same way
+in memory if the asset is missing). ``fallbacks`` counts selections, over all runs, where not
+even a recovery path fitted (the scheduler's last resort, which the tank rule should never need;
+expected 0), and ``recoveries`` those where no random choice passed the table test and a
+recovery move was taken.
 """
 
 from __future__ import annotations
@@ -53,11 +55,10 @@ def measure(graph) -> dict:
 
 
 def main() -> None:
-    library, name = default_library()
-    main_figures = measure(build_graph(library))
     constructed = measure(build_graph(constructed_library()))
-    print(json.dumps({"benchmark": "scheduler", **main_figures, "library": name,
-                      "constructed": constructed}))
+    library, name = default_library()
+    default = {"library": name, **measure(build_graph(library))}
+    print(json.dumps({"benchmark": "scheduler", **constructed, "default_library": default}))
 
 
 if __name__ == "__main__":

@@ -1,8 +1,9 @@
 """Frames to visit fixed control-point sets, greedy vs lookahead; prints one JSON line.
 
-The main figures are for the packaged default library (segmented from the procedural swimmer;
-see benchmarks/scheduler.py), named by ``library``; ``constructed`` repeats them for the
-hand-constructed test library.
+The main figures are for the hand-constructed test library; ``default_library`` repeats them
+for the packaged default library (segmented from the procedural swimmer; built the same way in
+memory if the asset is missing). With that library greedy is already close to the straight-line
+time at the library's median speed, which leaves lookahead less to win there.
 """
 
 from __future__ import annotations
@@ -44,11 +45,10 @@ def measure(graph) -> dict:
 
 
 def main() -> None:
-    library, name = default_library()
-    main_figures = measure(build_graph(library))
     constructed = measure(build_graph(constructed_library()))
-    print(json.dumps({"benchmark": "steering", **main_figures, "library": name,
-                      "constructed": constructed}))
+    library, name = default_library()
+    default = {"library": name, **measure(build_graph(library))}
+    print(json.dumps({"benchmark": "steering", **constructed, "default_library": default}))
 
 
 if __name__ == "__main__":
