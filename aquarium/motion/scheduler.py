@@ -71,7 +71,14 @@ class Scheduler:
         positions inside the tank.
     wall_margin_bl : distance G keeps from the glass, in body lengths.
 
-    Raises AquariumError when the start is outside the tank or no segment fits there.
+    Raises AquariumError when the start is outside the tank or no segment fits there, and when
+    no short cycle of the library can circle inside the tank (no recovery orbit).
+
+    Attributes (beyond the parameters): ``poses``, ``segment_ids``, ``labels``, ``moves``
+    (K,) per fish; ``segment`` (core positions), ``flip`` (+1 captured, -1 mirrored), ``frame``,
+    ``origin`` and ``heading`` of the current placement; ``orbits`` and ``paths``, the recovery
+    manoeuvres (:mod:`aquarium.motion.scheduler_recovery`); ``recoveries`` and ``fallbacks``,
+    counts of selections that took a recovery move and (never expected) a last resort.
     """
 
     def __init__(
