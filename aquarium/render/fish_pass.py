@@ -1,6 +1,6 @@
 """The fish on the GPU: N deforming NURBS bodies, instanced, one draw per level of detail.
 
-Per frame the only uploads are the control nets of all fish (one RGB32F texture, a row per
+Per frame the only uploads are the control nets of all fish (one RGBA32F texture, a row per
 fish) and, per level, the instance rows of the fish drawn at that level (index and looks);
 the vertex shaders evaluate the surface exactly from constant per-vertex factors
 (:mod:`aquarium.render.fish_geometry`). Bodies are drawn first, opaque, nearest first; fins
@@ -158,9 +158,11 @@ class FishPass:
         capacity = max(16, 1 << int(np.ceil(np.log2(n_fish))))
         if self.nets is not None:
             self.nets.release()
-        self.nets = self.ctx.texture((self.model.n_control, capacity), 3, dtype="f4")
+        # RGBA, not RGB: llvmpipe fetches 16-byte texels faster than 12-byte ones (measured
+        # ~10 % of the frame with 100 fish); the fourth channel is unused.
+        self.nets = self.ctx.texture((self.model.n_control, capacity), 4, dtype="f4")
         self.nets.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        self._nets_staging = np.empty((capacity, self.model.n_control, 3), dtype=np.float32)
+        self._nets_staging = np.zeros((capacity, self.model.n_control, 4), dtype=np.float32)
         fin_instance = instance_format(self.fin_program)
         row_bytes = 4 * INSTANCE_WIDTH
         for index, level in enumerate(self.levels):
@@ -244,7 +246,7 @@ class FishPass:
         nets = self.model.control_nets(poses, lengths)
         # Converted into a buffer kept between frames and handed to GL without another copy.
         staging = self._nets_staging[:k]
-        np.copyto(staging, nets, casting="same_kind")
+        np.copyto(staging[..., :3], nets, casting="same_kind")
         self.nets.write(staging, viewport=(0, 0, nets.shape[1], k))
 
         counts = np.diff(starts)

@@ -12,16 +12,19 @@ import numpy as np
 
 from aquarium.body import FishMesh
 
-TARGET_EDGE_PX = 14.0
+# 20 px rather than a finer target: on llvmpipe each triangle costs ~0.15 us of set-up, and at
+# 20 px a 0.2 m fish seen across the whole tank (~200-260 px) takes 12 x 12 (about half the
+# triangles of 18 x 16) with an outline whose facets are hard to see at 1:1.
+TARGET_EDGE_PX = 20.0
 # The renderer's levels, (along, around) body tessellations finest first (the fins' detail
 # follows ``around``, :func:`aquarium.body.model.fin_detail`). With the target above: the
-# finest beyond ~270 px of body length (a fish filling a quarter of a 720p screen keeps a
-# smooth outline), 18 x 16 (the body model's silhouette level) from ~185 px, then 12 x 12,
-# 8 x 8 and, below ~90 px, 6 x 6 (a 50 px fish is a few pixels thick). Around is kept a
-# multiple of 4 or 6 so the back, belly and flanks (v = 0, 1/4, 1/2, 3/4) are vertices where
-# the outline seen from the side or from above passes.
+# finest beyond ~390 px of body length (a fish filling a quarter of a 720p screen, ~640 px,
+# keeps a smooth outline), 18 x 16 (the body model's silhouette level) from ~265 px, then
+# 12 x 12, 8 x 8 from ~175 px and, below ~130 px, 6 x 6 (a 70 px fish is a few pixels thick).
+# Around is kept a multiple of 4 or 6 so the back, belly and flanks (v = 0, 1/4, 1/2, 3/4) are
+# vertices where the outline seen from the side or from above passes.
 RENDER_LEVELS = ((30, 32), (18, 16), (12, 12), (8, 8), (6, 6))
-# From this level on (fish below ~120 px long) bodies are lit per vertex: a vertex then covers
+# From this level on (fish below ~175 px long) bodies are lit per vertex: a vertex then covers
 # a few pixels, and per-pixel shading is what a software rasteriser pays most for.
 VERTEX_LIT_FROM = 3
 

@@ -6,7 +6,7 @@
 // (the levels for fish a few dozen pixels long) the lighting is done per vertex as well.
 // Needs frame_block.glsl and lighting.glsl included first.
 
-uniform sampler2D u_nets;  // RGB32F, texel (control point, fish): world position, metres
+uniform sampler2D u_nets;  // RGBA32F (a unused), texel (control point, fish): world position, metres
 
 in int in_fish;            // the fish's row in u_nets
 in vec4 in_material;       // pattern layer, mirrored, specular, shininess
