@@ -20,10 +20,11 @@ TARGET_EDGE_PX = 20.0
 # follows ``around``, :func:`aquarium.body.model.fin_detail`). With the target above: the
 # finest beyond ~390 px of body length (a fish filling a quarter of a 720p screen, ~640 px,
 # keeps a smooth outline), 18 x 16 (the body model's silhouette level) from ~265 px, then
-# 12 x 12, 8 x 8 from ~175 px and, below ~130 px, 6 x 6 (a 70 px fish is a few pixels thick).
+# 12 x 12, 8 x 8 from ~175 px and, below ~130 px, 6 x 4 (a 70 px fish is a few pixels thick: a
+# diamond section lit per vertex reads as round, and saves a third of its triangles).
 # Around is kept a multiple of 4 or 6 so the back, belly and flanks (v = 0, 1/4, 1/2, 3/4) are
 # vertices where the outline seen from the side or from above passes.
-RENDER_LEVELS = ((30, 32), (18, 16), (12, 12), (8, 8), (6, 6))
+RENDER_LEVELS = ((30, 32), (18, 16), (12, 12), (8, 8), (6, 4))
 # From this level on (fish below ~175 px long) bodies are lit per vertex: a vertex then covers
 # a few pixels, and per-pixel shading is what a software rasteriser pays most for.
 VERTEX_LIT_FROM = 3
