@@ -18,8 +18,15 @@ from aquarium.errors import AquariumError
 COMMANDS = ("render", "model", "swim", "segment", "synth")
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose complaints are one line (the usage is one ``--help`` away)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="aquarium",
         description="A virtual aquarium whose fish move the way filmed fish moved.",
     )

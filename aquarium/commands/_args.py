@@ -3,6 +3,31 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
+
+from aquarium.errors import AquariumError
+
+
+def parse_option(option: str, text: str, parse: Callable[[str], object]):
+    """Apply one of the types below to an option's text, turning its complaint into the one
+    line an :class:`AquariumError` prints (for options checked after parsing, before work)."""
+    try:
+        return parse(text)
+    except argparse.ArgumentTypeError as err:
+        raise AquariumError(f"{option}: {err}") from None
+
+
+def in_range(option: str, value: float, low: float, high: float) -> float:
+    """``value`` if it lies in [low, high], else one line naming ``option``."""
+    if not low <= value <= high:
+        raise AquariumError(
+            f"{option}: must be between {_number(low)} and {_number(high)}, got {_number(value)}"
+        )
+    return value
+
+
+def _number(value: float) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
 
 
 def size(text: str) -> tuple[int, int]:

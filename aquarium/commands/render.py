@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Callable
 
 from aquarium.commands import _args
+from aquarium.commands._args import in_range, parse_option
 from aquarium.errors import AquariumError
 from aquarium.fileio import check_writable
 
@@ -51,19 +51,9 @@ def register(subparsers) -> None:
     parser.set_defaults(func=run)
 
 
-def _parse(option: str, text: str, parse: Callable[[str], object]):
-    """Apply an ``aquarium.commands._args`` type, turning its complaint into one line."""
-    try:
-        return parse(text)
-    except argparse.ArgumentTypeError as err:
-        raise AquariumError(f"{option}: {err}") from None
-
 
 def _integer(option: str, text: str, low: int, high: int) -> int:
-    value = _parse(option, text, _args.non_negative_int)
-    if not low <= value <= high:
-        raise AquariumError(f"{option}: must be between {low} and {high}, got {value}")
-    return value
+    return int(in_range(option, parse_option(option, text, _args.non_negative_int), low, high))
 
 
 def _options(args: argparse.Namespace) -> dict:
@@ -78,10 +68,10 @@ def _options(args: argparse.Namespace) -> dict:
     options = {
         "fish": _integer("--fish", args.fish, 0, 4096),
         "frames": _integer("--frames", args.frames, 1, 100_000),
-        "size": _parse("--size", args.size, _args.size),
+        "size": parse_option("--size", args.size, _args.size),
         "seed": _integer("--seed", args.seed, 0, 2**63 - 1),
-        "fish_length": _parse("--fish-length", args.fish_length, _args.positive_float),
-        "fps": _parse("--fps", args.fps, _args.positive_float),
+        "fish_length": parse_option("--fish-length", args.fish_length, _args.positive_float),
+        "fps": parse_option("--fps", args.fps, _args.positive_float),
         "video": suffix in VIDEO_SUFFIXES,
         "out": out,
     }

@@ -8,11 +8,11 @@ same arguments give the same file.
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable
 
 import numpy as np
 
 from aquarium.commands import _args
+from aquarium.commands._args import in_range, parse_option
 from aquarium.errors import AquariumError
 from aquarium.fileio import check_writable
 
@@ -51,18 +51,6 @@ def register(subparsers) -> None:
     parser.set_defaults(func=run)
 
 
-def _parse(option: str, text: str, parse: Callable[[str], object]):
-    """Apply an ``aquarium.commands._args`` type, turning its complaint into one line."""
-    try:
-        return parse(text)
-    except argparse.ArgumentTypeError as err:
-        raise AquariumError(f"{option}: {err}") from None
-
-
-def _in_range(option: str, value: float, low: float, high: float) -> float:
-    if not low <= value <= high:
-        raise AquariumError(f"{option}: must be between {low:g} and {high:g}, got {value:g}")
-    return value
 
 
 def run(args: argparse.Namespace) -> int:
@@ -71,14 +59,14 @@ def run(args: argparse.Namespace) -> int:
     from aquarium.tank import Tank
 
     out = check_writable(args.out)
-    frames = int(
-        _in_range("--frames", _parse("--frames", args.frames, _args.positive_int), 1, MAX_FRAMES)
-    )
-    fps = _in_range("--fps", _parse("--fps", args.fps, _args.positive_float), *FPS_RANGE)
-    seed = _parse("--seed", args.seed, _args.non_negative_int)
-    length = _parse("--body-length", args.body_length, _args.positive_float)
-    tank = Tank(*_parse("--tank", args.tank, _args.tank))
-    fish = int(_in_range("--fish", _parse("--fish", args.fish, _args.positive_int), 1, MAX_FISH))
+    frames = parse_option("--frames", args.frames, _args.positive_int)
+    frames = int(in_range("--frames", frames, 1, MAX_FRAMES))
+    fps = in_range("--fps", parse_option("--fps", args.fps, _args.positive_float), *FPS_RANGE)
+    seed = parse_option("--seed", args.seed, _args.non_negative_int)
+    length = parse_option("--body-length", args.body_length, _args.positive_float)
+    tank = Tank(*parse_option("--tank", args.tank, _args.tank))
+    fish = parse_option("--fish", args.fish, _args.positive_int)
+    fish = int(in_range("--fish", fish, 1, MAX_FISH))
     try:
         swimmer = Swimmer(fish, tank=tank, body_length=length, fps=fps, seed=seed)
     except AquariumError as err:
