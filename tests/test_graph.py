@@ -1,4 +1,5 @@
-"""Segment graph: the speed-bin edge rule, pruning to a strongly connected core, no-cycle error."""
+"""Segment graph: the speed-bin and pitch edge rule, pruning to a strongly connected core,
+no-cycle error."""
 
 from __future__ import annotations
 
@@ -6,9 +7,17 @@ import numpy as np
 import pytest
 
 from aquarium.errors import AquariumError
-from aquarium.motion.graph import DEAD_END, NO_RETURN, UNREACHABLE, build_graph, graph_adjacency
+from aquarium.motion.graph import (
+    DEAD_END,
+    NO_RETURN,
+    PITCH_JUMP_MAX_RAD,
+    UNREACHABLE,
+    build_graph,
+    graph_adjacency,
+)
 from aquarium.motion.library import Segment, SegmentLibrary
 from aquarium.motion.synthetic_library import SPEED_BINS, constructed_library, segment_poses
+from aquarium.pose import RZ
 
 
 def _segment(i: int, v0: float, v1: float) -> Segment:
@@ -31,9 +40,71 @@ def test_edges_follow_the_bin_rule():
             assert adj[i, j] == (e[i] == b[j])
     graph = build_graph(lib)
     assert len(graph.core) == len(lib.segments) and not graph.removed
-    for node in range(len(graph.core)):
-        succ = graph.successors(node)
-        assert set(succ) == set(np.flatnonzero(graph.begin_bin == graph.end_bin[node]))
+    # The constructed segments all begin and end level, so every segment of the right speed
+    # bin may follow, both as captured and mirrored.
+    for move in range(2 * len(graph.core)):
+        succ = graph.successors(move)
+        expected = np.flatnonzero(graph.begin_bin == graph.end_bin[move >> 1])
+        assert sorted(succ) == sorted(np.r_[2 * expected, 2 * expected + 1])
+
+
+def _pitched(i: int, v0: float, v1: float, rz0_deg: float, rz1_deg: float) -> Segment:
+    """A glide whose pitch ramps from rz0 to rz1 (degrees) over its 10 frames."""
+    poses = segment_poses(10, v0, v1)
+    poses[:, RZ] += np.radians(np.linspace(rz0_deg, rz1_deg, len(poses)))
+    return Segment(i, "glide", "t", 0, 9, v0, v1, poses)
+
+
+PITCHED = [  # all in speed bin 0; (begin, end) pitch in degrees
+    (0.0, 0.0),
+    (0.0, 12.0),
+    (12.0, 1.0),
+    (-2.0, 14.0),
+    (14.0, -11.0),
+    (2.5, -2.5),
+]
+
+
+def test_edges_follow_the_pitch_rule_with_the_mirror_choice():
+    lib = SegmentLibrary(
+        30.0, 0.1, SPEED_BINS.copy(), [_pitched(i, 0.05, 0.06, *p) for i, p in enumerate(PITCHED)]
+    )
+    graph = build_graph(lib)
+    assert len(graph.core) == len(PITCHED) and not graph.removed
+    begin = np.array([p[0] for p in PITCHED])
+    end = np.array([p[1] for p in PITCHED])
+    n_edges = 0
+    for a in range(2 * len(PITCHED)):
+        flip_a = -1.0 if a & 1 else 1.0
+        succ = set(graph.successors(a).tolist())
+        for b in range(2 * len(PITCHED)):
+            flip_b = -1.0 if b & 1 else 1.0
+            # Independently: same 6-degree pitch class of the placed (mirrored: negated) pitches.
+            same_class = round(flip_a * end[a >> 1] / 6.0) == round(flip_b * begin[b >> 1] / 6.0)
+            assert (b in succ) == same_class, (a, b)
+            if b in succ:
+                n_edges += 1
+                jump = abs(flip_a * end[a >> 1] - flip_b * begin[b >> 1])
+                assert jump < np.degrees(PITCH_JUMP_MAX_RAD)
+    assert n_edges > 10
+    # The climb to +12 continues into the captured 12 -> 1, not into its mirror image -12 -> -1.
+    assert 2 * 2 in graph.successors(2 * 1) and 2 * 2 + 1 not in graph.successors(2 * 1)
+    # Mirrored, the same holds with the signs swapped.
+    assert 2 * 2 + 1 in graph.successors(2 * 1 + 1) and 2 * 2 not in graph.successors(2 * 1 + 1)
+
+
+def test_pitch_dead_end_is_removed_and_pitch_only_mismatch_has_no_cycle():
+    # Same speed bin everywhere: only the pitch decides. Segment 1 ends at 30 degrees, where
+    # nothing begins (as captured or mirrored): a dead end.
+    lib = SegmentLibrary(30.0, 0.1, SPEED_BINS.copy(), [
+        _pitched(0, 0.05, 0.06, 0.0, 1.0), _pitched(1, 0.05, 0.06, 0.0, 30.0)])
+    graph = build_graph(lib)
+    assert graph.ids.tolist() == [0]
+    assert {r.id: r.reason for r in graph.removed} == {1: DEAD_END}
+    with pytest.raises(AquariumError) as err:
+        build_graph(SegmentLibrary(30.0, 0.1, SPEED_BINS.copy(),
+                                   [_pitched(0, 0.05, 0.06, 0.0, 20.0)]))
+    assert "\n" not in str(err.value) and "cycle" in str(err.value)
 
 
 def test_dead_ends_and_non_core_nodes_are_removed_and_reported():

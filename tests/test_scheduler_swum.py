@@ -13,7 +13,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aquarium.motion.graph import build_graph
+from aquarium.motion.graph import PITCH_JUMP_MAX_RAD, build_graph
 from aquarium.motion.library import Segment, SegmentLibrary
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.scheduler_database import move_flip, move_segment
@@ -62,9 +62,19 @@ def _check_run(s: Scheduler, poses: np.ndarray, state: dict) -> None:
     np.testing.assert_allclose(state["origin"][t + 1, k], g[t, k], atol=1e-9)
     assert np.all(np.abs(wrap_angle(state["heading"][t + 1, k] - poses[t, k, RY])) < 1e-9)
     assert np.all(db.end_bin[seg[t, k]] == db.begin_bin[seg[t + 1, k]])
+    # The pitch rule at every joint: the next move (as placed, mirrored or not) begins within
+    # PITCH_JUMP_MAX_RAD of the pitch the previous one ended with, recomputed from the poses.
+    flip = state["flip"]
+    end_rz = flip[t, k] * db.poses[db.offset[seg[t, k]] + db.length[seg[t, k]] - 1, RZ]
+    begin_rz = flip[t + 1, k] * db.poses[db.offset[seg[t + 1, k]], RZ]
+    np.testing.assert_allclose(end_rz, poses[t, k, RZ], atol=1e-12)
+    assert np.all(np.abs(begin_rz - end_rz) < PITCH_JUMP_MAX_RAD)
+    # So the pitch shown changes at a joint by at most that plus one in-segment step.
+    rz_step = max(np.abs(np.diff(db.segment_poses(c)[:, RZ])).max() for c in range(db.n_segments))
+    assert np.abs(poses[t + 1, k, RZ] - poses[t, k, RZ]).max() <= PITCH_JUMP_MAX_RAD + rz_step
     # Every pose is its segment's local pose, mirrored by the flip, placed and scaled.
     local = db.poses[db.offset[seg] + frame]
-    flip, heading = state["flip"], state["heading"]
+    heading = state["heading"]
     placed = rotate_y(local[..., POSITION] * np.stack([np.ones_like(flip), flip,
                                                        np.ones_like(flip)], -1),
                       np.cos(heading), np.sin(heading))
@@ -122,21 +132,23 @@ def test_allowed_moves_are_safe_and_end_recoverable():
     g = start[ok][:, None] + rotate_y(local, np.cos(h), np.sin(h))
     assert np.all((g >= s.lower[0]) & (g <= s.upper[0]))
     found = recovery_move(s.paths, s.lower[fish[ok]], s.upper[fish[ok]], end[ok],
-                          end_heading[ok], db.end_bin[seg], s.scale[fish[ok]])
+                          end_heading[ok], db.move_end_state(move[ok]), s.scale[fish[ok]])
     assert np.all(found >= 0)
 
 
 def _follow_orbit(db, orbits, q, laps):
     """Frames (N, 3) of orbit phase q followed for ``laps`` laps from the origin, heading 0,
-    laps alternating captured and mirrored (independent of the recovery module's geometry)."""
+    laps alternating as listed and mirrored (independent of the recovery module's geometry)."""
     cycle = orbits.cycles[orbits.cycle[q]]
     n, phase = len(cycle), int(orbits.phase[q])
     start, heading = np.zeros((1, 3)), np.zeros(1)
-    frames = []
+    frames, previous = [], None
     for k in range(phase, phase + laps * n):
-        seg = cycle[k % n]
-        move = np.array([2 * seg + ((k // n) % 2)])
-        flip = move_flip(move)[0]
+        move = np.array([cycle[k % n] ^ ((k // n) % 2)])
+        if previous is not None:  # the joint follows the graph, the lap's wrap included
+            assert db.move_begin_state(move)[0] == db.move_end_state(previous)[0]
+        previous = move
+        seg, flip = int(move_segment(move)[0]), move_flip(move)[0]
         local = db.track[seg, : db.length[seg]] * np.array([1.0, flip, 1.0])
         frames.append(start + rotate_y(local, np.cos(heading), np.sin(heading)))
         start, heading = end_state(db, start, heading, move, np.ones(1))

@@ -8,11 +8,12 @@ fish's body length over the library's (retargeting). The shared boundary pose is
 next segment starts from its second frame.
 
 At a segment end a fish picks its next *move*, a graph successor placed as captured or mirrored
-vertically (climb <-> dive, :mod:`aquarium.motion.scheduler_database`), among those that pass
+vertically (climb <-> dive, :mod:`aquarium.motion.scheduler_database`); the graph's joint state
+(speed bin and pitch class, :mod:`aquarium.motion.graph`) decides which of the two each
+successor may be, so the pitch continues across the joint. It picks among those that pass
 the tank rule (:mod:`aquarium.motion.scheduler_tank`: safe, and ending in a recoverable state,
 tested by one lookup per candidate in a per (segment, heading sector) table): at random (paper
-4.2.2, by rejection sampling, which is uniform over the successors with an allowed move; of a
-successor's two moves the one whose first pitch continues the current pitch is preferred), or,
+4.2.2, by rejection sampling, which is uniform over the allowed moves), or,
 while it seeks a control point, by the steering planner (:mod:`aquarium.motion.steering`). Only
 fish at a segment end do selection work, all of them together in arrays; the per-frame work for
 every fish is one row gather from the packed poses and its placement, written into preallocated
@@ -53,8 +54,6 @@ REJECTION_DRAWS = 6
 # Moves tested in the second round for a fish whose first draws all failed (see _choose_any).
 SEARCH_MOVES = 32
 START_TRIES = 200
-# Pitches (rad) closer to zero than this have no sign worth continuing: either move will do.
-PITCH_TIE_RAD = np.radians(0.5)
 
 
 class Scheduler:
@@ -209,7 +208,7 @@ class Scheduler:
             self.heading[ending] = heading
             self.cos[ending] = np.cos(heading)
             self.sin[ending] = np.sin(heading)
-            chosen = self._choose(ending, db.end_bin[self.segment[ending]])  # moves
+            chosen = self._choose(ending, db.move_end_state(self.moves[ending]))
             self._enter(ending, chosen, first_frame=1)
         self.frame_index += 1
         self._update_pose()
@@ -314,42 +313,29 @@ class Scheduler:
         sector = heading_sector(self.heading[fish])
         return move_allowed(self.bounds, room, self.scale[fish], sector, candidates)
 
-    def _choose_random(
-        self, fish: np.ndarray, speed_bin: np.ndarray, pitch: np.ndarray | None = None
-    ) -> np.ndarray:
-        """A random allowed move (n,) for each of ``fish`` (n,) in ``speed_bin``.
+    def _choose_random(self, fish: np.ndarray, state: np.ndarray) -> np.ndarray:
+        """A random allowed move (n,) for each of ``fish`` (n,) at a segment end in joint
+        ``state`` (n,) (speed bin and pitch class: the moves listed there, captured or mirrored,
+        are the ones whose first pitch continues the last one, see :mod:`aquarium.motion.graph`).
 
-        Each successor is drawn as its *preferred* move: the one whose first pitch continues
-        the sign of ``pitch`` (n,) rad (default the last pose's), or a coin toss when either
-        pitch is near zero. Rejection sampling with all rounds in one batch:
-        ``REJECTION_DRAWS`` uniform picks per fish are tested together and the first allowed
-        one is taken, which is uniform over the successors whose preferred move is allowed (as
-        round-by-round rejection is) at the cost of one table test instead of one per round.
-        Fish whose picks all fail go to a second round (:meth:`_choose_any`).
+        Rejection sampling with all rounds in one batch: ``REJECTION_DRAWS`` uniform picks per
+        fish are tested together and the first allowed one is taken, which is uniform over the
+        allowed moves (as round-by-round rejection is) at the cost of one table test instead of
+        one per round. Fish whose picks all fail go to a second round (:meth:`_choose_any`).
         """
         db = self.database
         n = len(fish)
-        first_member = db.bin_start[speed_bin][:, None]
-        counts = db.bin_start[speed_bin + 1][:, None] - first_member
+        first_member = db.state_start[state][:, None]
+        counts = db.state_start[state + 1][:, None] - first_member
         # floor(u count) with u uniform in [0, 1) is uniform over 0..count-1 (and < count
         # in floating point); it is several times cheaper than rng.integers with array bounds.
-        u = self.rng.random((n, 2 * REJECTION_DRAWS))
-        draw = (u[:, :REJECTION_DRAWS] * counts).astype(np.int64)
-        picks = db.members[first_member + draw]  # (n, REJECTION_DRAWS) segments
-        # Mirror a pick when that continues the sign of the current pitch (the last pose shown,
-        # as placed); when either pitch is near zero, mirror at random (a coin from u).
-        if pitch is None:
-            pitch = self.flip[fish] * db.end_pitch[self.segment[fish]]
-        pitch = pitch[:, None]
-        begin = db.begin_pitch[picks]
-        tie = np.minimum(np.abs(pitch), np.abs(begin)) < PITCH_TIE_RAD
-        mirror = np.where(tie, u[:, REJECTION_DRAWS:] < 0.5, pitch * begin < 0)
-        moves = 2 * picks + mirror
+        draw = (self.rng.random((n, REJECTION_DRAWS)) * counts).astype(np.int64)
+        moves = db.state_moves[first_member + draw]  # (n, REJECTION_DRAWS)
         ok = self._candidates_allowed(fish, moves)
         chosen = moves[np.arange(n), ok.argmax(axis=1)]
         rest = np.flatnonzero(~ok.any(axis=1))
         if len(rest):
-            chosen[rest] = self._choose_any(fish[rest], speed_bin[rest])
+            chosen[rest] = self._choose_any(fish[rest], state[rest])
         return chosen
 
     def _choose_any(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
@@ -363,7 +349,7 @@ class Scheduler:
         a recovery move (:meth:`_fallback`), which the rule guarantees.
         """
         db = self.database
-        n_moves = 2 * (db.bin_start[speed_bin + 1] - db.bin_start[speed_bin])
+        n_moves = db.state_start[speed_bin + 1] - db.state_start[speed_bin]
         chosen = np.empty(len(fish), dtype=np.int64)
         small = n_moves <= SEARCH_MOVES
         if small.any():
@@ -455,7 +441,7 @@ class Scheduler:
                     f"start {', '.join(f'{v:g}' for v in start[i])} is outside the tank or "
                     "closer to the glass than the wall margin"
                 )
-        has_start = np.flatnonzero(np.diff(self.database.bin_start) > 0)
+        has_start = np.flatnonzero(np.diff(self.database.state_start) > 0)
         pending = np.arange(k)
         for _ in range(START_TRIES):
             n = len(pending)
@@ -473,8 +459,7 @@ class Scheduler:
                 self.heading[pending], speed_bin, self.scale[pending],
             ) >= 0
             if found.any():
-                # No pose before the first: no pitch to continue.
-                pick = self._choose_random(pending[found], speed_bin[found], np.zeros(found.sum()))
+                pick = self._choose_random(pending[found], speed_bin[found])
                 self._enter(pending[found], pick, first_frame=0)
             pending = pending[~found]
             if not len(pending):

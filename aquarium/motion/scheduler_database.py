@@ -9,8 +9,9 @@ between) for the tank test.
 A *move* is a core segment placed either as captured or mirrored vertically (product decision):
 the mirrored segment has its G height change and its pitch negated (``y -> -y``, ``rz -> -rz``),
 so a climb becomes the matching dive. Its horizontal path, heading, bends and speeds are those
-of the captured segment, so it joins the graph exactly as the segment does (the speed-bin rule
-is about horizontal speed). Why: in captured motion nearly every segment changes depth a little,
+of the captured segment, so it joins the graph at the same speed bins (the speed-bin rule is
+about horizontal speed) and at the negated pitch classes (the graph's joint states,
+:mod:`aquarium.motion.graph`). Why: in captured motion nearly every segment changes depth a little,
 so no chain of segments repeats at a constant height; with mirroring, a chain followed by its
 mirror image returns exactly to the height it started from, which is what lets the tank rule
 prove that a fish can circle for ever (:mod:`aquarium.motion.scheduler_recovery`), and it doubles
@@ -24,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aquarium.motion.graph import SegmentGraph
+from aquarium.motion.graph import SegmentGraph, move_states
 from aquarium.pose import GY, POSITION, RY, RZ
 
 # Every this many frames one G position goes into a segment's footprint (and always the last).
@@ -57,7 +58,8 @@ class SegmentDatabase:
     offset, length : (C,) int64.
     ids : (C,) int64 library ids; labels : (C,) str.
     begin_bin, end_bin : (C,) int64 speed bins (as in the graph).
-    bin_start, members : the graph's successor lists per begin bin (see SegmentGraph).
+    begin_state, end_state, mirror_state, state_start, state_moves : the graph's joint states
+        and successor lists per begin state (see SegmentGraph); selection works per state.
     end_position : (C, 3) float64, G at the last frame (m).
     end_heading : (C,) float64, ry at the last frame (rad), unwrapped.
     begin_pitch, end_pitch : (C,) float64, rz at the first and last frame (rad).
@@ -79,8 +81,11 @@ class SegmentDatabase:
     labels: np.ndarray
     begin_bin: np.ndarray
     end_bin: np.ndarray
-    bin_start: np.ndarray
-    members: np.ndarray
+    begin_state: np.ndarray
+    end_state: np.ndarray
+    mirror_state: np.ndarray
+    state_start: np.ndarray
+    state_moves: np.ndarray
     end_position: np.ndarray
     end_heading: np.ndarray
     begin_pitch: np.ndarray
@@ -100,17 +105,20 @@ class SegmentDatabase:
         return len(self.offset)
 
     @property
-    def n_bins(self) -> int:
-        return len(self.bin_start) - 1
+    def n_states(self) -> int:
+        return len(self.state_start) - 1
+
+    def move_begin_state(self, move: np.ndarray) -> np.ndarray:
+        """Joint states (...,) where moves (...,) begin (mirrored: the mirrored state)."""
+        return move_states(self.begin_state, self.mirror_state, move)
+
+    def move_end_state(self, move: np.ndarray) -> np.ndarray:
+        """Joint states (...,) where moves (...,) end."""
+        return move_states(self.end_state, self.mirror_state, move)
 
     def segment_poses(self, c: int) -> np.ndarray:
         """(length[c], 9) local poses of core segment ``c``."""
         return self.poses[self.offset[c] : self.offset[c] + self.length[c]]
-
-    def successor_count(self, c: np.ndarray) -> np.ndarray:
-        """(n,) number of segments that may follow each core segment in ``c`` (n,)."""
-        b = self.end_bin[c]
-        return self.bin_start[b + 1] - self.bin_start[b]
 
     def move_end_position(self, move: np.ndarray) -> np.ndarray:
         """(..., 3) local G at the last frame of moves (...,) (y negated when mirrored)."""
@@ -151,8 +159,11 @@ def build_database(graph: SegmentGraph, stride: int = FOOTPRINT_STRIDE) -> Segme
         labels=np.array([s.label for s in segments]),
         begin_bin=graph.begin_bin.copy(),
         end_bin=graph.end_bin.copy(),
-        bin_start=graph.bin_start.copy(),
-        members=graph.members.copy(),
+        begin_state=graph.begin_state.copy(),
+        end_state=graph.end_state.copy(),
+        mirror_state=graph.mirror_state.copy(),
+        state_start=graph.state_start.copy(),
+        state_moves=graph.state_moves.copy(),
         end_position=np.stack([p[-1, POSITION] for p in poses]),
         end_heading=np.array([p[-1, RY] for p in poses]),
         begin_pitch=np.array([p[0, RZ] for p in poses]),

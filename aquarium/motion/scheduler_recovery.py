@@ -4,11 +4,13 @@ The tank rule (:mod:`aquarium.motion.scheduler_tank`) lets a fish take a segment
 in a state from which a *recovery path* fits inside the tank. A recovery path ends in an *orbit*
 that a fish can repeat for ever without leaving a region known in advance.
 
-Orbits are short cycles of the segment graph, one to ``MAX_CYCLE_LENGTH`` segments
-``c_0 -> c_1 -> ... -> c_{n-1} -> c_0`` (each joint obeys the speed-bin rule). In captured motion
-a single segment rarely follows itself: turns start slow and end fast (the tail beats
-accelerate), glides start fast and end slow, so the cycles are turn -> glide -> turn ...; hence
-cycles, not single segments.
+Orbits are short cycles of the move graph (:mod:`aquarium.motion.graph`: a joint joins a
+move's end state, speed bin and pitch class, to the next one's begin state): a *lap* of one to
+``MAX_CYCLE_LENGTH`` moves ``m_0 -> ... -> m_{n-1}``, then the same lap mirrored, and so on, so
+the lap must end in the mirror image of the state it began in (see below for why mirrored). In
+captured motion a single segment rarely follows itself: turns start slow and end fast (the tail
+beats accelerate), glides start fast and end slow, so the cycles are turn -> glide -> turn ...;
+hence cycles, not single segments.
 
 Horizontally, one lap of a cycle is a rigid motion of the plane: a rotation by the summed
 heading change Theta about a fixed point (the centre) whenever Theta is not 0 mod 2 pi (we ask
@@ -26,15 +28,15 @@ kinds of lap, so the disc still holds. The heights ever visited, from a start at
 the cycle, are those of the next two laps: a band known in advance. (The alternative, accepting
 cycles whose |A| is below a tolerance, cannot prove "for ever": n laps drift by n A.)
 
-A cycle of n segments gives n *phases*, the same orbit entered at each of its segments; each
-phase is a recovery path of the bin its first segment begins in, in two *parities* (its first
-lap captured, or mirrored: the mirror image, band negated). The rest of a phase after its first
-segment is the next phase (parity kept, or flipped when the lap wraps), whose disc is the same
-set and whose band lies inside the same world heights, so it fits wherever the phase fitted.
-Bins where no kept cycle starts reach one through *steps*: a segment to a bin closer to an orbit,
-followed by a path of that bin (in both mirror images). Every kept set of paths is therefore
-closed under taking the tail and under mirroring, which the tank rule's induction and its
-mirrored-move test rely on.
+A cycle of n moves gives n *phases*, the same orbit entered at each of its moves; each phase
+is a recovery path of the joint state its first move begins in (parity +1, the lap as listed),
+and its mirror image (parity -1, band negated) one of the mirrored state. The rest of a phase
+after its first move is the next phase (parity kept, or flipped when the lap wraps), whose disc
+is the same set and whose band lies inside the same world heights, so it fits wherever the phase
+fitted. States where no kept cycle starts reach one through *steps*: a move to a state closer to
+an orbit, followed by a path of that state. Every kept set of paths is therefore closed under
+taking the tail, and the paths of a state's mirror image are its paths mirrored, which the tank
+rule's induction and its mirrored-move test rely on.
 """
 
 from __future__ import annotations
@@ -44,7 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aquarium.motion.scheduler_database import SegmentDatabase
+from aquarium.motion.scheduler_database import SegmentDatabase, move_flip, move_segment
 from aquarium.motion.scheduler_tank import rotate_y
 from aquarium.pose import wrap_angle
 
@@ -60,10 +62,10 @@ CYCLE_CANDIDATES = 24
 CYCLE_BUDGET = 20_000
 # A segment turning less than this (rad) counts as straight when shortlisting.
 STRAIGHT_RAD = np.radians(5.0)
-# Orbit phases kept per speed bin and side of the centre (left / right): with both parities,
-# at most 2 * 2 * ORBITS_PER_SIDE recovery paths per bin.
+# Orbit phases kept per pair of mirror-image joint states and side of the centre (left /
+# right): with both parities, at most 2 * 2 * ORBITS_PER_SIDE recovery paths per state.
 ORBITS_PER_SIDE = 1
-# Recovery paths kept per speed bin (the union over them decides "recoverable"); more paths
+# Recovery paths kept per joint state (the union over them decides "recoverable"); more paths
 # allow more moves near the glass, each costs one box per (segment, sector) in the move table.
 # Measured on the swimmer-derived default library: 8 paths allow 0.61 of random moves from
 # random states, 4 paths 0.59, at half the memory read per test; so 4.
@@ -77,9 +79,10 @@ class Orbits:
 
     Attributes
     ----------
-    cycles : the kept cycles, tuples of core segment positions, best first.
-    first : (Q,) int64, the core segment each phase starts with.
-    begin_bin : (Q,) int64, the speed bin it begins in.
+    cycles : the kept cycles, tuples of moves (one lap; the next lap is its mirror image),
+        best first.
+    first : (Q,) int64, the move each phase starts with (parity +1).
+    begin_state : (Q,) int64, the joint state it begins in (as captured: parity +1).
     centre : (Q, 3) float64, the orbit's centre relative to the phase's start (local frame of
         its first segment, library units, m; y = 0).
     radius : (Q,) float64, horizontal radius around the centre holding every frame for ever (m).
@@ -91,7 +94,7 @@ class Orbits:
 
     cycles: list[tuple[int, ...]]
     first: np.ndarray
-    begin_bin: np.ndarray
+    begin_state: np.ndarray
     centre: np.ndarray
     radius: np.ndarray
     low: np.ndarray
@@ -139,7 +142,9 @@ class _Geometry:
 
 
 def _cycle_geometry(db: SegmentDatabase, cycles: np.ndarray) -> _Geometry:
-    """Lap geometry of ``cycles`` (N, n) core positions (see :class:`_Geometry`)."""
+    """Lap geometry of ``cycles`` (N, n) moves (see :class:`_Geometry`)."""
+    moves = cycles
+    cycles = move_segment(moves)
     count, n = cycles.shape
     xz = np.zeros((count, n + 1, 2))
     heading = np.zeros((count, n + 1))
@@ -171,7 +176,7 @@ def _cycle_geometry(db: SegmentDatabase, cycles: np.ndarray) -> _Geometry:
     low_y, high_y = np.zeros((count, 3 * n)), np.zeros((count, 3 * n))
     for k in range(3 * n):
         seg = cycles[:, k % n]
-        flip = 1.0 if (k // n) % 2 == 0 else -1.0
+        flip = (1.0 if (k // n) % 2 == 0 else -1.0) * move_flip(moves[:, k % n])
         a, b = flip * db.y_low[seg], flip * db.y_high[seg]
         low_y[:, k] = start_y[:, k] + np.minimum(a, b)
         high_y[:, k] = start_y[:, k] + np.maximum(a, b)
@@ -197,37 +202,48 @@ def _canonical_rows(cycles: np.ndarray) -> np.ndarray:
 
 
 def _shortlist(db: SegmentDatabase, members: np.ndarray, size: int) -> np.ndarray:
-    """Up to ``size`` of ``members``, a third each of left turns, right turns and straight
-    segments: the straight ones that stray least from their start (they lengthen a lap least),
-    the turns with the smallest circle they would swim alone (reach / |sin(turn / 2)|, so a
-    full loop, which nets no turn, comes last)."""
-    turn = wrap_angle(db.end_heading[members])
+    """Up to ``size`` of the moves ``members``, a third each of left turns, right turns and
+    straight segments: the straight ones that stray least from their start (they lengthen a lap
+    least), the turns with the smallest circle they would swim alone (reach / |sin(turn / 2)|,
+    so a full loop, which nets no turn, comes last)."""
+    seg = move_segment(members)
+    turn = wrap_angle(db.end_heading[seg])
     straight = np.abs(turn) < STRAIGHT_RAD
-    circle = db.reach[members] / np.maximum(np.abs(np.sin(turn / 2)), 0.05)
+    circle = db.reach[seg] / np.maximum(np.abs(np.sin(turn / 2)), 0.05)
     keep = []
     for group, key in ((turn >= STRAIGHT_RAD, circle), (turn <= -STRAIGHT_RAD, circle),
-                       (straight, db.reach[members])):
+                       (straight, db.reach[seg])):
         pick = np.flatnonzero(group)
         keep.append(members[pick[np.argsort(key[pick], kind="stable")[: max(1, size // 3)]]])
     return np.concatenate(keep)
 
 
 def candidate_cycles(db: SegmentDatabase, length: int) -> np.ndarray:
-    """(N, length) int64 candidate cycles of core segments, each once (not its rotations).
+    """(N, length) int64 candidate cycles of moves, each orbit once (not its rotations).
 
-    Cycles follow canonical bin cycles (the least rotation of each bin sequence whose joints all
-    have segments); each step draws from a shortlist of its (begin, end) bin pair, shorter when
-    there are many bin cycles so that N stays near ``CYCLE_BUDGET``.
+    A lap m_0 .. m_{n-1} is followed by its mirror image, so its joints are m_k -> m_{k+1} and,
+    at the wrap, m_{n-1} -> mirror(m_0): the lap must end in the mirror image of the state it
+    began in (for a level pitch class that is the same state). Cycles follow canonical state
+    sequences (the least of the 2 n windows of the sequence followed by its mirror image, whose
+    joints all have moves); each step draws from a shortlist of its (begin, end) state pair,
+    shorter when there are many state sequences so that N stays near ``CYCLE_BUDGET``.
     """
-    n_bins = db.n_bins
-    pair = db.begin_bin * n_bins + db.end_bin
-    groups = {int(p): np.flatnonzero(pair == p) for p in np.unique(pair)}
-    bins = np.unique(db.begin_bin).tolist()
+    n_states = db.n_states
+    mirror = db.mirror_state
+    moves = np.arange(2 * db.n_segments, dtype=np.int64)
+    pair = db.move_begin_state(moves) * n_states + db.move_end_state(moves)
+    groups = {int(p): moves[pair == p] for p in np.unique(pair)}
+    states = np.unique(db.move_begin_state(moves)).tolist()
     tuples = []
-    for seq in itertools.product(bins, repeat=length):
-        joints = [seq[k] * n_bins + seq[(k + 1) % length] for k in range(length)]
-        least = min(seq[k:] + seq[:k] for k in range(length))
-        if seq == least and all(j in groups for j in joints):
+    for seq in itertools.product(states, repeat=length):
+        wrap = int(mirror[seq[0]])
+        joints = [seq[k] * n_states + (seq[k + 1] if k + 1 < length else wrap)
+                  for k in range(length)]
+        if not all(j in groups for j in joints):
+            continue
+        both = seq + tuple(int(mirror[v]) for v in seq)
+        both = both + both
+        if seq == min(both[k : k + length] for k in range(2 * length)):
             tuples.append(joints)
     if not tuples:
         return np.zeros((0, length), dtype=np.int64)
@@ -250,9 +266,9 @@ def find_orbits(
     max_height: float = np.inf,
     per_side: int = ORBITS_PER_SIDE,
 ) -> Orbits:
-    """Choose the recovery cycles: per speed bin and side, the ``per_side`` tightest orbit
-    phases (smallest radius plus band height), where the side is that of the orbit's centre
-    seen from the phase's start (a fish by a wall on its left needs an orbit on its right).
+    """Choose the recovery cycles: per pair of mirror-image joint states and side, the
+    ``per_side`` tightest orbit phases (smallest radius plus band height), where the side is
+    that of the orbit's centre seen from the phase's start (a fish by a wall on its left needs an orbit on its right).
 
     Cycles whose disc is wider than ``max_radius`` or whose band is taller than ``max_height``
     (library units, m: what the tank leaves for the largest fish) can never fit and are left
@@ -280,11 +296,14 @@ def find_orbits(
                           tuple(int(v) for v in sides[i])))
     # Best first; ties by shorter cycle, then by segment positions (deterministic).
     found.sort(key=lambda item: (item[0], len(item[1]), item[1]))
-    count = np.zeros((db.n_bins, 2), dtype=np.int64)
+    # Counted per pair of mirror-image states: a phase is a path of its begin state, its mirror
+    # image one of the mirrored state (see build_paths).
+    count = np.zeros((db.n_states, 2), dtype=np.int64)
     kept: list[tuple[int, ...]] = []
     for _, cycle, sides in found:
         add = np.zeros_like(count)
-        np.add.at(add, (db.begin_bin[list(cycle)], list(sides)), 1)
+        begin = db.move_begin_state(np.array(cycle, dtype=np.int64))
+        np.add.at(add, (np.minimum(begin, db.mirror_state[begin]), list(sides)), 1)
         if np.all(count + add <= per_side):
             count += add
             kept.append(cycle)
@@ -313,7 +332,7 @@ def _orbit_phases(db: SegmentDatabase, cycles: list[tuple[int, ...]]) -> Orbits:
     return Orbits(
         cycles=cycles,
         first=first,
-        begin_bin=db.begin_bin[first],
+        begin_state=db.move_begin_state(first),
         centre=centre,
         radius=np.array(rows["radius"], dtype=np.float64),
         low=np.array(rows["low"], dtype=np.float64),
@@ -327,15 +346,16 @@ def _orbit_phases(db: SegmentDatabase, cycles: list[tuple[int, ...]]) -> Orbits:
 
 @dataclass
 class RecoveryPaths:
-    """Per speed bin, up to P recovery paths, each as its first move and the points that must
-    fit inside the box allowed for G when the path starts at a state of that bin.
+    """Per joint state, up to P recovery paths, each as its first move and the points that must
+    fit inside the box allowed for G when the path starts at that joint state.
 
-    A path is an orbit phase, or a chain of steps (each one bin closer to an orbit) followed by
+    A path is an orbit phase, or a chain of steps (each one state closer to an orbit) followed by
     one. Its points, in the local frame of the path's start (G at the origin, heading 0, library
     units), are the footprints of its steps and the orbit's disc: the orbit's centre at the
-    band's lowest and highest height, padded horizontally by its radius. Paths come in mirror
-    pairs (slots 2 i and 2 i + 1: first move mirrored, points' y negated), and the rest of a kept
-    path after its first move is a kept path of the bin that move ends in.
+    band's lowest and highest height, padded horizontally by its radius. The paths of the
+    mirrored state are these mirrored (first move mirrored, points' y negated), slot by slot; a
+    self-mirror state's come in pairs (slots 2 i and 2 i + 1). The rest of a kept path after its
+    first move is a kept path of the state that move ends in.
 
     Attributes
     ----------
@@ -356,64 +376,86 @@ class RecoveryPaths:
         return self.first.shape[1]
 
 
-def _bin_distance(db: SegmentDatabase, has_orbit: np.ndarray) -> np.ndarray:
-    """(B,) segments needed from each bin to a bin where an orbit starts (large: none)."""
+def _state_distance(db: SegmentDatabase, has_orbit: np.ndarray) -> np.ndarray:
+    """(S,) moves needed from each joint state to a state where an orbit starts (large: none)."""
     far = np.iinfo(np.int64).max // 2
     distance = np.where(has_orbit, 0, far)
-    for _ in range(db.n_bins):
-        np.minimum.at(distance, db.begin_bin, distance[db.end_bin] + 1)
+    moves = np.arange(2 * db.n_segments, dtype=np.int64)
+    begin, end = db.move_begin_state(moves), db.move_end_state(moves)
+    for _ in range(db.n_states):
+        np.minimum.at(distance, begin, distance[end] + 1)
     return distance
 
 
 def build_paths(
     database: SegmentDatabase, orbits: Orbits, max_paths: int = MAX_PATHS
 ) -> RecoveryPaths:
-    """Each bin's recovery paths: its orbit phases (best first), else steps towards an orbit,
-    at most ``max_paths`` per bin counting both mirror images. Bins with no way to an orbit get
-    none."""
+    """Each joint state's recovery paths: orbit phases (best first), else steps towards an
+    orbit, at most ``max_paths`` per state. Mirror images go to the mirrored state: the paths
+    of ``mirror_state[s]`` are those of ``s`` mirrored, slot by slot (a self-mirror state, a
+    level pitch class, holds mirror pairs), which the move table relies on. States with no way
+    to an orbit get none."""
     db = database
-    n_bins = db.n_bins
+    n_states = db.n_states
+    mirror_state = db.mirror_state
     half = max(1, max_paths // 2)
-    base: dict[int, list[tuple[int, np.ndarray, np.ndarray]]] = {b: [] for b in range(n_bins)}
+    base: dict[int, list[tuple[int, np.ndarray, np.ndarray]]] = {b: [] for b in range(n_states)}
     for q in range(len(orbits.first)):
         centre, r = orbits.centre[q], orbits.radius[q]
         points = np.array([[centre[0], orbits.low[q], centre[2]],
                            [centre[0], orbits.high[q], centre[2]]])
-        entry = (2 * int(orbits.first[q]), points, np.tile([r, 0.0, r], (2, 1)))
-        base[int(orbits.begin_bin[q])].append(entry)
-    distance = _bin_distance(db, np.array([len(base[b]) > 0 for b in range(n_bins)]))
-    memo: dict[int, list[tuple[int, np.ndarray, np.ndarray]]] = {}
+        entry = (int(orbits.first[q]), points, np.tile([r, 0.0, r], (2, 1)))
+        base[int(orbits.begin_state[q])].append(entry)
 
     def mirrored(entry):
         move, points, pad = entry
         return move ^ 1, points * np.array([1.0, -1.0, 1.0]), pad
 
+    has_orbit = np.array([len(base[b]) + len(base[int(mirror_state[b])]) > 0
+                          for b in range(n_states)])
+    distance = _state_distance(db, has_orbit)
+    moves = np.arange(2 * db.n_segments, dtype=np.int64)
+    move_begin, move_end = db.move_begin_state(moves), db.move_end_state(moves)
+    memo: dict[int, list[tuple[int, np.ndarray, np.ndarray]]] = {}
+
     def paths_of(b: int) -> list[tuple[int, np.ndarray, np.ndarray]]:
-        # Steps lead to bins strictly closer to an orbit, so the recursion ends.
+        # Steps lead to states strictly closer to an orbit, so the recursion ends.
         if b in memo:
             return memo[b]
-        own = base[b]
-        if not own and distance[b] < n_bins + 1:
-            for s in np.flatnonzero((db.begin_bin == b) & (distance[db.end_bin] < distance[b])):
-                footprint = db.footprint[s]
-                radius = np.full_like(footprint, db.footprint_radius[s])
-                turn = db.end_heading[s]
-                for _, points, pad in paths_of(int(db.end_bin[s])):
-                    # The tail starts where step s ends: move its points into s's start frame.
-                    moved = db.end_position[s] + rotate_y(points, np.cos(turn), np.sin(turn))
-                    own.append((2 * int(s), np.concatenate([footprint, moved]),
+        m = int(mirror_state[b])
+        if m < b:
+            memo[b] = [mirrored(e) for e in paths_of(m)]
+            return memo[b]
+        own = list(base[b])
+        if m != b:
+            own += [mirrored(e) for e in base[m]]
+        if not own and distance[b] < n_states + 1:
+            for step in np.flatnonzero((move_begin == b) & (distance[move_end] < distance[b])):
+                seg = int(step) >> 1
+                flip = np.array([1.0, -1.0 if step & 1 else 1.0, 1.0])
+                footprint = db.footprint[seg] * flip
+                radius = np.full_like(footprint, db.footprint_radius[seg])
+                turn = db.end_heading[seg]
+                end = db.end_position[seg] * flip
+                for _, points, pad in paths_of(int(move_end[step])):
+                    # The tail starts where the step ends: move its points into its start frame.
+                    moved = end + rotate_y(points, np.cos(turn), np.sin(turn))
+                    own.append((int(step), np.concatenate([footprint, moved]),
                                 np.concatenate([radius, pad])))
-        memo[b] = [e for entry in own[:half] for e in (entry, mirrored(entry))]
+        if m == b:
+            memo[b] = [e for entry in own[:half] for e in (entry, mirrored(entry))]
+        else:
+            memo[b] = own[:max_paths]
         return memo[b]
 
-    per_bin = [paths_of(b) for b in range(n_bins)]
+    per_state = [paths_of(b) for b in range(n_states)]
     # Always max_paths slots (unfilled ones -1): the move test packs a state's P answers.
-    width = max(max_paths, max(len(p) for p in per_bin))
-    n_points = max([len(points) for paths in per_bin for _, points, _ in paths] or [1])
-    first = np.full((n_bins, width), -1, dtype=np.int64)
-    points = np.zeros((n_bins, width, n_points, 3))
-    pad = np.zeros((n_bins, width, n_points, 3))
-    for b, paths in enumerate(per_bin):
+    width = max(max_paths, max(len(p) for p in per_state))
+    n_points = max([len(points) for paths in per_state for _, points, _ in paths] or [1])
+    first = np.full((n_states, width), -1, dtype=np.int64)
+    points = np.zeros((n_states, width, n_points, 3))
+    pad = np.zeros((n_states, width, n_points, 3))
+    for b, paths in enumerate(per_state):
         for p, (move, pts, pd) in enumerate(paths):
             first[b, p] = move
             rows = np.minimum(np.arange(n_points), len(pts) - 1)  # repeat the last point
@@ -435,7 +477,8 @@ def recovery_move(
     Parameters
     ----------
     lower, upper : (n, 3) corners of the allowed region for G (m).
-    start : (n, 3) G (m); heading : (n,) rad; speed_bin : (n,) int64; scale : (n,) fish body
+    start : (n, 3) G (m); heading : (n,) rad; speed_bin : (n,) int64 joint states (speed bin
+        and pitch class, :mod:`aquarium.motion.graph`); scale : (n,) fish body
         length over the library's.
 
     Returns (n,) int64: the first move of the first recovery path of the state's bin that fits

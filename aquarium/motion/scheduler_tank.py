@@ -1,7 +1,8 @@
 """Keeping every fish inside the tank: the move rule and its per-sector table.
 
-A fish at a segment end is in a state (G, heading, speed bin). A move (a segment, as captured or
-mirrored vertically, see :mod:`aquarium.motion.scheduler_database`) is *safe* from that state
+A fish at a segment end is in a state (G, heading, joint state: speed bin and pitch class). A
+move (a segment, as captured or mirrored vertically, see
+:mod:`aquarium.motion.scheduler_database`) is *safe* from that state
 when all its frames, placed there, stay inside the tank shrunk by a wall margin. Safe is not
 enough: a fish can swim safely into a corner from which every next move would leave the tank.
 So the scheduler takes a move only when it is safe AND it ends in a *recoverable* state, one
@@ -28,9 +29,10 @@ at heading h within half a sector width (delta / 2) of the sector's centre lies 
 also carries a pad (the footprint radius that covers the frames between footprint samples, or an
 orbit's radius around its centre).
 
-Mirrored moves need no table of their own: the mirror image of every recovery path is a recovery
-path too, so a mirrored segment followed by some path fits the room [lower, upper] around G
-exactly when the captured segment followed by some path fits the room mirrored in y about G.
+Mirrored moves need no table of their own: the mirror image of every recovery path of a joint
+state is a recovery path of the mirrored state (where the mirrored move ends), so a mirrored
+segment followed by some path fits the room [lower, upper] around G exactly when the captured
+segment followed by some path fits the room mirrored in y about G.
 :func:`move_allowed` swaps the room's y rows for mirrored candidates.
 """
 
@@ -93,13 +95,12 @@ def end_state(
 
 
 def move_table(database: SegmentDatabase) -> np.ndarray:
-    """(B, 2 W) int64: the moves (each segment captured, then mirrored) starting in each speed
-    bin, padded with -1."""
-    counts = np.diff(database.bin_start)
-    table = np.full((len(counts), 2 * max(1, int(counts.max()))), -1, dtype=np.int64)
-    for b, n in enumerate(counts):
-        segments = database.members[database.bin_start[b] : database.bin_start[b + 1]]
-        table[b, : 2 * n] = (2 * segments[:, None] + np.arange(2)).reshape(-1)
+    """(S, W) int64: the moves starting in each joint state (captured or mirrored, as the
+    graph's pitch rule allows), padded with -1."""
+    counts = np.diff(database.state_start)
+    table = np.full((len(counts), max(1, int(counts.max()))), -1, dtype=np.int64)
+    for s, n in enumerate(counts):
+        table[s, :n] = database.state_moves[database.state_start[s] : database.state_start[s + 1]]
     return table
 
 
@@ -164,7 +165,7 @@ def sector_bounds(
     boxes = np.full((db.n_segments, n_sectors, n_paths, 6), -np.inf, dtype=np.float32)
     for first in range(0, db.n_segments, chunk):
         c = np.arange(first, min(first + chunk, db.n_segments))
-        b = db.end_bin[c]
+        b = db.end_state[c]  # captured end state; a mirrored move's paths are the mirrors
         turn = db.end_heading[c][:, None, None]
         # The paths of each segment's end bin, moved into the segment's start frame (n, P, M, 3).
         after = db.end_position[c][:, None, None, :] + rotate_y(

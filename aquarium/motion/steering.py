@@ -194,7 +194,7 @@ class Steering:
             owner = own[order]
             first_seg = chain_first[order]
             start, heading = end[order], end_heading[order]
-            bins = db.end_bin[move_segment(seg[order])]
+            bins = db.move_end_state(seg[order])
             elapsed = elapsed[rows[order]] + db.length[move_segment(seg[order])] - 1
             if not len(order):
                 break
