@@ -268,7 +268,8 @@ def find_orbits(
 ) -> Orbits:
     """Choose the recovery cycles: per pair of mirror-image joint states and side, the
     ``per_side`` tightest orbit phases (smallest radius plus band height), where the side is
-    that of the orbit's centre seen from the phase's start (a fish by a wall on its left needs an orbit on its right).
+    that of the orbit's centre seen from the phase's start (a fish by a wall on its left needs
+    an orbit on its right).
 
     Cycles whose disc is wider than ``max_radius`` or whose band is taller than ``max_height``
     (library units, m: what the tank leaves for the largest fish) can never fit and are left
