@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from aquarium.cli import main
+from aquarium.motion.graph import PITCH_JUMP_MAX_RAD
 from aquarium.motion.library import Segment, SegmentLibrary, write_library
 from aquarium.motion.synthetic_library import (
     DEFAULT_LIBRARY_ASSET,
@@ -16,7 +17,7 @@ from aquarium.motion.synthetic_library import (
     read_default_library,
     segment_poses,
 )
-from aquarium.pose import read_poses
+from aquarium.pose import RZ, read_poses
 from aquarium.tank import Tank
 
 
@@ -100,6 +101,27 @@ def test_default_library_is_used_without_library_option(tmp_path, capsys):
     # The default library is real segmented motion at its own fps and body length.
     np.testing.assert_allclose(np.diff(track.time_s[::2]), 1 / default.fps, rtol=1e-3)
     assert Tank(0.9, 0.45, 0.45).contains(track.poses[:, :3]).all()
+
+
+def test_default_library_pitch_is_continuous_at_every_joint(tmp_path):
+    # End to end, steered: the pitch read back from the file never jumps by more than the
+    # graph's joint bound plus the largest in-segment pitch step of the library.
+    out = tmp_path / "out.csv"
+    rc = main(["synth", "--frames", "600", "--seed", "2", "--out", str(out), "--fish", "4",
+               "--control-points", "0.3,0.2,0.1;-0.3,0.1,-0.1;0,0.3,0"])
+    assert rc == 0
+    track = read_poses(out)
+    default = read_default_library()
+    in_segment = max(np.abs(np.diff(seg.poses[:, RZ])).max() for seg in default.segments)
+    fish = track.extra["fish"].astype(int)
+    joints = 0
+    for k in range(4):
+        rz = track.poses[fish == k, RZ]
+        segment = track.extra["segment_id"].astype(int)[fish == k]
+        joints += int(np.count_nonzero(np.diff(segment)))
+        # The file stores degrees with 4 decimals: allow that rounding.
+        assert np.abs(np.diff(rz)).max() <= PITCH_JUMP_MAX_RAD + in_segment + np.radians(2e-4)
+    assert joints > 100
 
 
 def test_default_library_asset_is_packaged_segmented_motion():
