@@ -25,9 +25,10 @@ TARGET_EDGE_PX = 20.0
 # Around is kept a multiple of 4 or 6 so the back, belly and flanks (v = 0, 1/4, 1/2, 3/4) are
 # vertices where the outline seen from the side or from above passes.
 RENDER_LEVELS = ((30, 32), (18, 16), (12, 12), (8, 8), (6, 4))
-# From this level on (fish below ~175 px long) bodies are lit per vertex: a vertex then covers
-# a few pixels, and per-pixel shading is what a software rasteriser pays most for.
-VERTEX_LIT_FROM = 3
+# From this level on (fish below ~265 px long) bodies are lit per vertex: per-pixel shading is
+# what a software rasteriser pays most for (with 100 fish at 12 x 12 this took the frame from
+# ~51 to ~63 fps on llvmpipe); the highlight gets a little softer, the outline is unchanged.
+VERTEX_LIT_FROM = 2
 
 
 def relative_edge_lengths(
