@@ -48,8 +48,9 @@ def register(subparsers) -> None:
         "--library", default=None,
         help=f"library.json (default: the packaged {DEFAULT_LIBRARY_ASSET})",
     )
-    parser.add_argument("--frames", required=True, type=_args.positive_int)
-    parser.add_argument("--seed", required=True, type=int)
+    parser.add_argument("--frames", required=True, type=_args.positive_int, metavar="N")
+    parser.add_argument("--seed", type=_args.non_negative_int, default=0, metavar="S",
+                        help="seeds the random walk and the start positions (default 0)")
     parser.add_argument("--out", required=True, help="output poses.csv")
     parser.add_argument("--fish", type=_args.positive_int, default=1)
     parser.add_argument("--tank", type=_args.tank, default=(0.9, 0.45, 0.45), help="WxHxD m")
