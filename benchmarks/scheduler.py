@@ -17,23 +17,12 @@ import time
 
 import numpy as np
 
-from aquarium.errors import AquariumError
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.synthetic_library import (
-    DEFAULT_LIBRARY_ASSET,
     constructed_library,
-    read_default_library,
-    swum_library,
+    default_library_for_benchmarks,
 )
-
-
-def default_library():
-    """The packaged default library and its name, or the same library built in memory."""
-    try:
-        return read_default_library(), DEFAULT_LIBRARY_ASSET
-    except AquariumError:
-        return swum_library(), "swum_library() (asset missing)"
 
 
 def measure(graph) -> dict:
@@ -56,7 +45,7 @@ def measure(graph) -> dict:
 
 def main() -> None:
     constructed = measure(build_graph(constructed_library()))
-    library, name = default_library()
+    library, name = default_library_for_benchmarks()
     default = {"library": name, **measure(build_graph(library))}
     print(json.dumps({"benchmark": "scheduler", **constructed, "default_library": default}))
 

@@ -10,24 +10,13 @@ from __future__ import annotations
 
 import json
 
-from aquarium.errors import AquariumError
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.steering_sets import CONTROL_SETS, START, frames_to_visit
 from aquarium.motion.synthetic_library import (
-    DEFAULT_LIBRARY_ASSET,
     constructed_library,
-    read_default_library,
-    swum_library,
+    default_library_for_benchmarks,
 )
-
-
-def default_library():
-    """The packaged default library and its name, or the same library built in memory."""
-    try:
-        return read_default_library(), DEFAULT_LIBRARY_ASSET
-    except AquariumError:
-        return swum_library(), "swum_library() (asset missing)"
 
 
 def measure(graph) -> dict:
@@ -46,7 +35,7 @@ def measure(graph) -> dict:
 
 def main() -> None:
     constructed = measure(build_graph(constructed_library()))
-    library, name = default_library()
+    library, name = default_library_for_benchmarks()
     default = {"library": name, **measure(build_graph(library))}
     print(json.dumps({"benchmark": "steering", **constructed, "default_library": default}))
 

@@ -20,6 +20,7 @@ from importlib import resources
 
 import numpy as np
 
+from aquarium.errors import AquariumError
 from aquarium.motion.library import Segment, SegmentLibrary, read_library
 from aquarium.pose import A0, GX, GY, GZ, RY, RZ, PoseTrack
 from aquarium.tank import DEFAULT_TANK, Tank
@@ -181,3 +182,12 @@ def read_default_library() -> SegmentLibrary:
     resource = resources.files("aquarium") / "assets" / DEFAULT_LIBRARY_ASSET
     with resources.as_file(resource) as path:
         return read_library(path)
+
+
+def default_library_for_benchmarks() -> tuple[SegmentLibrary, str]:
+    """The packaged default library and its name or, where the asset is missing (a checkout
+    that has not built it), the same kind of library swum and segmented in memory."""
+    try:
+        return read_default_library(), DEFAULT_LIBRARY_ASSET
+    except AquariumError:
+        return swum_library(), "swum_library() (asset missing)"
