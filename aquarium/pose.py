@@ -192,3 +192,33 @@ def write_poses(
                     *(column[i] for column in extra.values()),
                 ]
             )
+
+
+def track_by_fish(track: PoseTrack, source: os.PathLike | str = "poses") -> np.ndarray:
+    """The poses of a track as ``(F, K, 9)`` radians: F frames in frame order, K fish.
+
+    A track without a ``fish`` column holds one fish. With one (as ``aquarium swim`` and
+    ``aquarium synth`` write), every frame must hold every fish once; ``source`` names the file
+    in the one-line error otherwise.
+    """
+    if "fish" not in track.extra:
+        order = np.argsort(track.frame, kind="stable")
+        if np.any(np.diff(track.frame[order]) == 0):
+            raise _fail(source, "a frame appears twice and there is no fish column")
+        return track.poses[order][:, None, :]
+    try:
+        fish = track.extra["fish"].astype(np.int64)
+    except ValueError:
+        raise _fail(source, "column fish must hold whole numbers") from None
+    frames, frame_index = np.unique(track.frame, return_inverse=True)
+    ids, fish_index = np.unique(fish, return_inverse=True)
+    out = np.full((len(frames), len(ids), 9), np.nan)
+    seen = np.zeros((len(frames), len(ids)), dtype=np.int64)
+    np.add.at(seen, (frame_index, fish_index), 1)
+    if np.any(seen != 1):
+        f, k = np.argwhere(seen != 1)[0]
+        raise _fail(
+            source, f"frame {frames[f]} holds fish {ids[k]} {seen[f, k]} times (expected once)"
+        )
+    out[frame_index, fish_index] = track.poses
+    return out

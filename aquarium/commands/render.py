@@ -33,8 +33,12 @@ def register(subparsers) -> None:
     )
     parser.add_argument("--fish", default="10", metavar="N", help="number of fish, 0 for none "
                         "(default 10)")
-    parser.add_argument("--frames", default="1", metavar="F", help="frames to render (default 1;"
-                        " more than 1 needs a video output)")
+    parser.add_argument("--frames", default=None, metavar="F", help="frames to render (default 1,"
+                        " or every frame of --poses; more than 1 needs a video output)")
+    parser.add_argument("--poses", default=None, metavar="POSES.csv",
+                        help="draw the motion in this poses.csv (e.g. from aquarium synth or "
+                        "aquarium swim; a fish column for several fish) instead of swimming "
+                        "procedurally; --fish is then taken from the file")
     parser.add_argument("--size", default="1280x720", metavar="WxH",
                         help="image size in pixels (default 1280x720)")
     parser.add_argument("--camera", default="perspective", metavar="|".join(CAMERAS),
@@ -67,7 +71,7 @@ def _options(args: argparse.Namespace) -> dict:
         )
     options = {
         "fish": _integer("--fish", args.fish, 0, 4096),
-        "frames": _integer("--frames", args.frames, 1, 100_000),
+        "frames": 1 if args.frames is None else _integer("--frames", args.frames, 1, 100_000),
         "size": parse_option("--size", args.size, _args.size),
         "seed": _integer("--seed", args.seed, 0, 2**63 - 1),
         "fish_length": parse_option("--fish-length", args.fish_length, _args.positive_float),
@@ -75,6 +79,12 @@ def _options(args: argparse.Namespace) -> dict:
         "video": suffix in VIDEO_SUFFIXES,
         "out": out,
     }
+    if args.poses is not None:
+        from aquarium.pose import read_poses, track_by_fish
+
+        options["pose_frames"] = track_by_fish(read_poses(args.poses), args.poses)
+        if args.frames is None and options["video"]:
+            options["frames"] = len(options["pose_frames"])
     if args.camera not in CAMERAS:
         raise AquariumError(f"--camera: expected one of {', '.join(CAMERAS)}, got {args.camera!r}")
     options["camera"] = args.camera

@@ -39,23 +39,36 @@ def render_to_file(
     tank: Tank = DEFAULT_TANK,
     samples: int = 4,
     progress: TextIO | None = None,
+    pose_frames: np.ndarray | None = None,
 ) -> None:
     """Render ``frames`` frames of ``fish`` swimming fish into ``out`` (a PNG when ``video``
-    is false, else an MP4). Everything random derives from ``seed``."""
+    is false, else an MP4). Everything random derives from ``seed``.
+
+    ``pose_frames`` (F, K, 9) radians, when given, is the motion instead of the procedural
+    swimmer (a captured or synthesised poses.csv): ``fish`` becomes K and the first ``frames``
+    of it are drawn."""
     ctx = create_offscreen_context()
     try:
         scene = Scene(ctx, tank, seed=seed)
         swimmer = None
-        if fish:
+        recorded = iter(pose_frames) if pose_frames is not None else None
+        if pose_frames is not None:
+            fish = pose_frames.shape[1]
+            frames = min(frames, len(pose_frames))
+            scene.set_fish_looks(fish, seed=seed)
+        elif fish:
             swimmer = Swimmer(fish, tank=tank, body_length=fish_length, fps=fps, seed=seed)
             scene.set_fish_looks(fish, seed=seed)
+        lengths = swimmer.lengths if swimmer is not None else np.full(fish, fish_length)
         target = RenderTarget(ctx, size, samples=samples)
         view = camera_for(camera, size, tank)
 
         def frame() -> np.ndarray:
-            poses = swimmer.step() if swimmer is not None else None
-            lengths = swimmer.lengths if swimmer is not None else None
-            scene.render(target, view, poses, lengths)
+            if recorded is not None:
+                poses = next(recorded)
+            else:
+                poses = swimmer.step() if swimmer is not None else None
+            scene.render(target, view, poses, lengths if poses is not None else None)
             image = target.read_rgb()
             check_gl_error(ctx, "render")
             return image
