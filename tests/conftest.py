@@ -29,3 +29,21 @@ def gl_context():
     ctx = create_offscreen_context()
     yield ctx
     ctx.release()
+
+
+@pytest.fixture
+def ctx(gl_context):
+    """The session context, checked for pending GL errors before and after the test."""
+    assert gl_context.error == "GL_NO_ERROR"
+    yield gl_context
+    assert gl_context.error == "GL_NO_ERROR"
+
+
+@pytest.fixture(scope="module")
+def scene(gl_context):
+    """One Scene (default tank and fish model) per test module."""
+    from aquarium.render.scene import Scene
+
+    scene = Scene(gl_context)
+    yield scene
+    scene.release()

@@ -22,13 +22,6 @@ def scene(gl_context):
     scene.release()
 
 
-@pytest.fixture
-def ctx(gl_context):
-    assert gl_context.error == "GL_NO_ERROR"
-    yield gl_context
-    assert gl_context.error == "GL_NO_ERROR"
-
-
 def iou(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.logical_and(a, b).sum() / np.logical_or(a, b).sum())
 

@@ -7,22 +7,7 @@ import pytest
 
 from aquarium.render.cameras import OrbitCamera, OrthoCamera
 from aquarium.render.context import RenderTarget
-from aquarium.render.scene import Scene
 from aquarium.views import OrthoView
-
-
-@pytest.fixture(scope="module")
-def scene(gl_context):
-    scene = Scene(gl_context)
-    yield scene
-    scene.release()
-
-
-@pytest.fixture
-def ctx(gl_context):
-    assert gl_context.error == "GL_NO_ERROR"
-    yield gl_context
-    assert gl_context.error == "GL_NO_ERROR"
 
 
 def marker_pixels(ctx, scene, camera, draw) -> np.ndarray:

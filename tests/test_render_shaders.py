@@ -17,13 +17,6 @@ from aquarium.render.shaders import (
 from aquarium.render.uniforms import FRAME
 
 
-@pytest.fixture
-def ctx(gl_context):
-    assert gl_context.error == "GL_NO_ERROR"
-    yield gl_context
-    assert gl_context.error == "GL_NO_ERROR"
-
-
 def test_every_shader_file_starts_with_version():
     for name in ("tank.vert", "tank.frag", "fish_body.vert", "fish_fin.vert", "fish.frag",
                  "line.vert", "line.frag", "marker.vert", "marker.frag"):
