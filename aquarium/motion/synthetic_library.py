@@ -22,7 +22,8 @@ import numpy as np
 
 from aquarium.errors import AquariumError
 from aquarium.motion.library import Segment, SegmentLibrary, read_library
-from aquarium.pose import A0, GX, GY, GZ, RY, RZ, PoseTrack
+from aquarium.motion.segmentation import horizontal_speed, segment_track
+from aquarium.pose import A0, GX, GY, GZ, POSITION, RY, RZ, PoseTrack
 from aquarium.tank import DEFAULT_TANK, Tank
 
 # The library `aquarium synth` and the benchmarks use when none is given, inside the package
@@ -87,12 +88,6 @@ def segment_poses(
     return poses
 
 
-def _speed_at_end(poses: np.ndarray, fps: float) -> tuple[float, float]:
-    """Horizontal (xz) speed of G at the first and last frame, m/s, as a capture would give."""
-    step = np.linalg.norm(np.diff(poses[:, [GX, GZ]], axis=0), axis=1) * fps
-    return float(step[0]), float(step[-1])
-
-
 def constructed_library(
     turns_deg: tuple[float, ...] = (20.0, 40.0, 60.0),
     climbs_deg: tuple[float, ...] = (-25.0, 25.0),
@@ -124,7 +119,9 @@ def constructed_library(
         poses = segment_poses(
             frames, v0, v1, np.radians(turn), np.radians(climb), undulation_rad=undulation
         )
-        v_begin, v_end = _speed_at_end(poses, FPS)
+        # The speeds segmentation would measure: one-sided differences at the two ends.
+        speed = horizontal_speed(poses[:, POSITION], FPS)
+        v_begin, v_end = float(speed[0]), float(speed[-1])
         segments.append(
             Segment(
                 id=i,
@@ -161,7 +158,6 @@ def swum_library(
     n_speed_bins : equal-width speed bins of the library (as ``aquarium segment``).
     """
     # Imported here: the swimmer is only needed to build this library.
-    from aquarium.motion.segmentation import segment_track
     from aquarium.motion.swimmer import Swimmer
 
     swimmer = Swimmer(1, tank=tank, body_length=body_length_m, fps=fps, seed=seed)
