@@ -158,15 +158,19 @@ class BodyNet:
             coefficients[r, k] = (self.stations[r] - JOINT_STATIONS[k]) * base
         return coefficients, constant
 
+    @cached_property
+    def _left_map(self) -> np.ndarray:
+        """(R, 5): ring r's scaled left half-axis is its half width times its link's left."""
+        return np.eye(len(JOINT_STATIONS) - 1)[self.links] * self.half_width[:, None]
+
     def _ring_frames(self, poses: np.ndarray, lengths: np.ndarray | None) -> np.ndarray:
         """Ring frames (K, R, 3, 3) in the fish frame: rows are the ring centre, the scaled left
         half-axis ``a · left`` and the scaled up half-axis ``b · up`` (metres)."""
         tail, left = link_directions(link_angles(poses))  # (K, 5, 3) each
         coefficients, constant = self._centre_map
-        pick = np.eye(len(JOINT_STATIONS) - 1)[self.links] * self.half_width[:, None]  # (R, 5)
         frames = np.empty((len(poses), self.n_rings, 3, 3))
         frames[:, :, 0] = coefficients @ tail + constant
-        frames[:, :, 1] = pick @ left
+        frames[:, :, 1] = self._left_map @ left
         frames[:, :, 2] = 0.0
         frames[:, :, 2, 1] = self.half_height[None, :]  # up is +y for every link (no roll)
         if lengths is not None:
