@@ -255,8 +255,8 @@ class FishPass:
         for level, start, count in zip(self.levels, starts, counts, strict=False):
             if count:
                 chosen = rows[start : start + count]
-                level.body_instances.write(chosen.tobytes())
-                level.fin_instances.write(chosen[::-1].tobytes())
+                level.body_instances.write(chosen)  # contiguous rows: no bytes copy
+                level.fin_instances.write(np.ascontiguousarray(chosen[::-1]))
                 self.triangles_drawn += int(count) * (level.body_triangles + level.fin_triangles)
 
         ctx = self.ctx
