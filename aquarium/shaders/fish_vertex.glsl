@@ -1,9 +1,13 @@
 // What both fish vertex shaders share: the per-instance inputs, the control-net texture and
 // the outputs. A fish covers few pixels per vertex, and its light and water change slowly
-// over the body, so the depth dimming and the water between fish and camera are computed per
-// vertex (per-pixel work is what a software rasteriser pays most for); the normal and the
-// view direction are interpolated and the highlight stays per pixel. With VERTEX_LIT defined
-// (the levels for fish a few dozen pixels long) the lighting is done per vertex as well.
+// over the body, so everything that does not need a pixel's own normal is done per vertex and
+// folded into as few outputs as possible: on a software rasteriser each interpolated float
+// costs set-up per triangle and work per pixel (NOTES-GL.md).
+//   - default (the levels for big fish): the normal and the view direction are interpolated,
+//     the lighting and highlight are per pixel;
+//   - VERTEX_LIT (fish a few dozen pixels long): the lighting is per vertex as well, folded
+//     into "pattern colour * v_multiply + v_add";
+//   - FINS: thin plates, lit per vertex from the side in view; the pixel gets v_colour.
 // Needs frame_block.glsl and lighting.glsl included first.
 
 uniform sampler2D u_nets;  // RGBA32F (a unused), texel (control point, fish): world position, metres
@@ -13,20 +17,23 @@ in vec4 in_material;       // pattern layer, mirrored, specular, shininess
 in vec4 in_fin_colour;     // fin rgb, opacity
 in vec3 in_tint;           // multiplier on the pattern colours
 
-#ifdef VERTEX_LIT
-out vec3 v_multiply;       // light_terms: what multiplies the albedo
-out vec3 v_add;            // and what adds to it (highlight, rim)
+#if defined(FINS)
+out vec3 v_colour;         // the fin's colour as seen, water included
+flat out float v_opacity;
+#else
+out vec3 v_pattern;        // pattern texture coordinates: along, around (mirroring applied), layer
+#if defined(VERTEX_LIT)
+out vec3 v_multiply;       // seen colour = pattern colour * v_multiply + v_add
+out vec3 v_add;
 #else
 out vec3 v_normal;         // outward, not normalised
 out vec3 v_to_camera;      // towards the camera, not normalised
-#endif
-out vec2 v_uv;
-out vec4 v_water;          // see water_view: rgb added in front, a transmitted
-out float v_light;         // the light's dimming with depth
-flat out int v_fish;
-flat out vec4 v_material;
-flat out vec4 v_fin_colour;
+out vec4 v_water;          // rgb: water added in front; a: transmitted x the light's depth dimming
 flat out vec3 v_tint;
+flat out vec2 v_highlight; // specular, shininess
+#endif
+#endif
+flat out int v_fish;
 
 vec3 net_point(int index) {
     return texelFetch(u_nets, ivec2(index, in_fish), 0).xyz;
@@ -38,21 +45,39 @@ void emit_vertex(vec3 position, vec3 tangent_u, vec3 tangent_v, vec2 uv) {
     // pose (e.g. a zero-length fish) against a NaN normal.
     n = dot(n, n) > 1e-30 ? n : vec3(0.0, 1.0, 0.0);
     vec3 to_camera = camera.w > 0.5 ? camera.xyz - position : -camera.xyz;
-#ifdef VERTEX_LIT
+    vec4 water = water_view(position);
+    float transmitted = water.a * depth_light(position);
+#if defined(FINS)
+    // Fins are thin: light comes through them, so both faces are lit by |n.l|; the face in
+    // view decides which way the ambient term looks. Rays darken towards the fin's edge a
+    // little (uv.y runs base -> tip).
+    vec3 unit_n = normalize(n);
+    unit_n = dot(unit_n, to_camera) >= 0.0 ? unit_n : -unit_n;
+    float through = abs(dot(unit_n, light_direction.xyz));
+    vec3 ambient = mix(ambient_bottom.rgb, ambient_top.rgb, 0.5 + 0.5 * unit_n.y);
+    vec3 albedo = in_fin_colour.rgb * in_tint * (1.0 - 0.15 * uv.y);
+    v_colour = water.rgb + transmitted * albedo * (ambient + 0.8 * through * light_colour.rgb);
+    v_opacity = in_fin_colour.a;
+#else
+    // Mirroring swaps the flanks: v -> 1/2 - v keeps the back (1/4) and the belly (3/4); it is
+    // linear in v, so interpolating it is the same as mirroring per pixel.
+    v_pattern = vec3(uv.x, in_material.y > 0.5 ? 0.5 - uv.y : uv.y, in_material.x);
+#if defined(VERTEX_LIT)
     vec3 unit_n = normalize(n);
     vec3 v = normalize(to_camera);
-    light_terms(unit_n, v, in_material.z, in_material.w, v_multiply, v_add);
-    v_add += rim_light(unit_n, v);
+    vec3 multiply;
+    vec3 add;
+    light_terms(unit_n, v, in_material.z, in_material.w, multiply, add);
+    v_multiply = transmitted * multiply * in_tint;
+    v_add = water.rgb + transmitted * (add + rim_light(unit_n, v));
 #else
     v_normal = n;
     v_to_camera = to_camera;
-#endif
-    v_uv = uv;
-    v_water = water_view(position);
-    v_light = depth_light(position);
-    v_fish = in_fish;
-    v_material = in_material;
-    v_fin_colour = in_fin_colour;
+    v_water = vec4(water.rgb, transmitted);
     v_tint = in_tint;
+    v_highlight = in_material.zw;
+#endif
+#endif
+    v_fish = in_fish;
     gl_Position = view_projection * vec4(position, 1.0);
 }
