@@ -106,3 +106,30 @@ def test_outline_encloses_the_silhouette(model):
     assert overlap > 0.98
     area = _shoelace(outline)
     assert abs(area - np.count_nonzero(mask)) / area < 0.05
+
+
+@pytest.mark.parametrize("along, around", [(18, 16), (10, 8), (6, 4)])
+def test_chord_deviation_bounds_the_outline_error_seen_from_top_and_front(along, around):
+    # The level of detail trusts chord_deviation as the outline's error in any view; measure
+    # it independently: the body silhouette of the coarse mesh against a very fine one, each
+    # filled by cv2 at 20 px per mm, compared with distance transforms.
+    from aquarium.body.mesh import chord_deviation
+
+    model = FishModel(levels=((along, around, 2), (96, 96, 0)))
+    pose = np.radians([0.0, 0.0, 0.0, 0.0, 0.0, 15.0, 15.0, 15.0, 15.0])
+    net = model.control_nets(pose[None])[0]
+    bound = chord_deviation(model.mesh(0), model.net, net)
+    ppm = 20000.0
+    worst = 0.0
+    for name in ("top", "front"):
+        view = OrthoView(name=name, size=(5200, 2400), centre=(-0.045, 0.0), pixels_per_metre=ppm)
+        coarse, fine = (model.silhouette(pose, view, fins=False, level=k) for k in (0, 1))
+        assert coarse[:, 0].max() == 0 and coarse[:, -1].max() == 0  # the fish is all in view
+        to_coarse = cv2.distanceTransform(255 - coarse, cv2.DIST_L2, 5)
+        to_fine = cv2.distanceTransform(255 - fine, cv2.DIST_L2, 5)
+        worst = max(worst, to_coarse[fine > 0].max(), to_fine[coarse > 0].max())
+    worst /= ppm
+    assert worst <= 1.05 * bound + 2.0 / ppm
+    # A bound over every view and edge, not a loose one: seen from top and front the outline
+    # strays about half of it (measured 0.48-0.53).
+    assert worst >= 0.4 * bound

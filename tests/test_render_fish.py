@@ -10,7 +10,12 @@ from aquarium.body.model import fin_detail
 from aquarium.render.appearance import fish_appearance
 from aquarium.render.cameras import OrbitCamera, OrthoCamera
 from aquarium.render.context import RenderTarget
-from aquarium.render.lod import RENDER_LEVELS, TARGET_EDGE_PX, bin_by_level, choose_levels
+from aquarium.render.lod import (
+    OUTLINE_TOLERANCE_PX,
+    RENDER_LEVELS,
+    bin_by_level,
+    choose_levels,
+)
 from aquarium.render.scene import Scene
 from aquarium.views import OrthoView
 
@@ -58,16 +63,16 @@ def test_orthographic_fish_covers_the_cpu_silhouette(ctx, scene, view_name, leve
     camera = OrthoCamera(view)
     target = RenderTarget(ctx, view.size, ids=True)
     scene.set_fish_looks(1, seed=3)
-    # Force the level under test: choose by a target edge length that only it satisfies.
-    edges = scene.fish.relative_edges
+    # Force the level under test: choose by a tolerance that only it and finer ones satisfy.
+    errors = scene.fish.relative_errors
     screen = 0.2 * view.pixels_per_metre
-    scene.fish.target_edge_px = edges[level] * screen * (1.0001 if level else 0.5)
+    scene.fish.outline_tolerance_px = errors[level] * screen * (1.0001 if level else 0.5)
     try:
         scene.render(target, camera, POSE[None], np.array([0.2]))
         assert scene.fish.fish_per_level[level] == 1
         mask = target.read_ids() == 1
     finally:
-        scene.fish.target_edge_px = TARGET_EDGE_PX
+        scene.fish.outline_tolerance_px = OUTLINE_TOLERANCE_PX
         target.release()
     expected = RENDER_MODEL.silhouette(POSE, view, length=0.2, fins=True, level=level) > 0
     assert expected.sum() > 4000  # the fish is big in the image
@@ -168,9 +173,9 @@ def test_fish_ids_cover_every_fish_in_view(ctx, scene):
 
 
 def test_lod_picks_coarser_levels_for_smaller_fish():
-    edges = np.array([0.02, 0.05, 0.1, 0.2])
+    errors = np.array([0.02, 0.05, 0.1, 0.2])
     lengths_px = np.array([2000.0, 400.0, 150.0, 80.0, 30.0, 5.0])
-    levels = choose_levels(lengths_px, edges, target_px=9.0)
+    levels = choose_levels(lengths_px, errors, tolerance_px=9.0)
     # 2000 px: nothing fits -> finest; 400 * 0.02 = 8 fits only level 0; 150: level 1 (7.5);
     # 80: level 2 (8); 30 and 5: coarsest (6, 1).
     assert levels.tolist() == [0, 0, 1, 2, 3, 3]
@@ -192,17 +197,17 @@ def test_culling_drops_fish_outside_the_view(ctx, scene):
 def test_level_choice_by_size_on_screen(ctx, scene):
     # A fish a quarter of a 1280 x 720 screen long gets the finest level; a 0.05 m fish seen
     # across the whole tank the coarsest; levels never get finer as fish get smaller.
-    edges = scene.fish.relative_edges
-    assert np.all(np.diff(edges) > 0)
+    errors = scene.fish.relative_errors
+    assert np.all(np.diff(errors) > 0)
     lengths_px = np.array([640.0, 400.0, 200.0, 120.0, 50.0, 10.0])
-    levels = choose_levels(lengths_px, edges)
-    assert levels[0] == 0 and levels[-2] == len(edges) - 1
+    levels = choose_levels(lengths_px, errors)
+    assert levels[0] == 0 and levels[-2] == len(errors) - 1
     assert np.all(np.diff(levels) >= 0)
-    # Every level is used for some size, and each keeps its edges within the target.
-    sizes = np.geomspace(20.0, 1000.0, 400)
-    chosen = choose_levels(sizes, edges)
-    assert set(chosen.tolist()) == set(range(len(edges)))
-    fits = sizes * edges[chosen] <= TARGET_EDGE_PX
+    # Every level is used for some size, and each keeps its outline within the tolerance.
+    sizes = np.geomspace(20.0, 1500.0, 400)
+    chosen = choose_levels(sizes, errors)
+    assert set(chosen.tolist()) == set(range(len(errors)))
+    fits = sizes * errors[chosen] <= OUTLINE_TOLERANCE_PX
     assert np.all(fits | (chosen == 0))
 
 
@@ -228,7 +233,8 @@ def test_vertex_lit_levels_shade_like_per_pixel_lighting(ctx, scene):
     target = RenderTarget(ctx, view.size, ids=True)
     try:
         for fish in (vertex_lit, per_pixel):
-            fish.target_edge_px = fish.relative_edges[level] * 0.2 * view.pixels_per_metre * 1.0001
+            fish.outline_tolerance_px = (fish.relative_errors[level] * 0.2
+                                         * view.pixels_per_metre * 1.0001)
             fish.set_appearance(fish_appearance(1, seed=5))
             scene.fish = fish
             scene.render(target, camera, POSE[None], np.array([0.2]))
@@ -236,7 +242,7 @@ def test_vertex_lit_levels_shade_like_per_pixel_lighting(ctx, scene):
             pictures.append((target.read_ids() == 1, target.read_rgb().astype(float)))
     finally:
         scene.fish = vertex_lit
-        vertex_lit.target_edge_px = TARGET_EDGE_PX
+        vertex_lit.outline_tolerance_px = OUTLINE_TOLERANCE_PX
         per_pixel.release()
         target.release()
     (mask_a, rgb_a), (mask_b, rgb_b) = pictures

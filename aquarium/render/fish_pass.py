@@ -24,12 +24,13 @@ from aquarium.render.cameras import Camera
 from aquarium.render.context import translucent_writes
 from aquarium.render.fish_geometry import BODY_FORMAT, FIN_FORMAT, level_geometry
 from aquarium.render.lod import (
+    ERROR_POSES,
+    OUTLINE_TOLERANCE_PX,
     RENDER_LEVELS,
-    TARGET_EDGE_PX,
     VERTEX_LIT_FROM,
     bin_by_level,
     choose_levels,
-    relative_edge_lengths,
+    relative_outline_errors,
 )
 from aquarium.render.shaders import create_program
 from aquarium.render.uniforms import FRAME
@@ -83,7 +84,7 @@ class FishPass:
     ----------
     ctx : the GL context.
     model : the body model (it builds the meshes).
-    target_edge_px : the level-of-detail target (see :mod:`aquarium.render.lod`).
+    outline_tolerance_px : the level-of-detail tolerance (see :mod:`aquarium.render.lod`).
     levels : (along, around) of the levels of detail, finest first.
     vertex_lit_from : the first level whose bodies are lit per vertex (none: len(levels)).
     """
@@ -92,14 +93,14 @@ class FishPass:
         self,
         ctx: moderngl.Context,
         model: FishModel,
-        target_edge_px: float = TARGET_EDGE_PX,
+        outline_tolerance_px: float = OUTLINE_TOLERANCE_PX,
         levels: tuple[tuple[int, int], ...] = RENDER_LEVELS,
         vertex_lit_from: int = VERTEX_LIT_FROM,
     ):
         self.ctx = ctx
         self.model = model
         self.meshes = [model.mesh_for(along, around) for along, around in levels]
-        self.target_edge_px = target_edge_px
+        self.outline_tolerance_px = outline_tolerance_px
         body_attributes = (*attr.BODY_VERTEX, attr.FISH_INSTANCE, attr.FISH_MATERIAL,
                            attr.FISH_TINT)
         self.body_program = create_program(
@@ -134,11 +135,10 @@ class FishPass:
                 fin_triangles=len(geometry.fin_triangles),
             ))
 
-        rest = np.zeros(9)
-        rest_net = model.control_nets(rest[None])[0]
         length = model.shape.length
-        self.relative_edges = relative_edge_lengths(self.meshes, rest_net, length)
-        finest = self.meshes[0].positions(rest_net)
+        error_nets = model.control_nets(ERROR_POSES)
+        self.relative_errors = relative_outline_errors(self.meshes, model.net, error_nets, length)
+        finest = self.meshes[0].positions(error_nets[0])
         self.relative_radius = BOUND_MARGIN * np.linalg.norm(finest, axis=1).max() / length
 
         self.capacity = 0
@@ -219,7 +219,7 @@ class FishPass:
         radii = self.relative_radius * lengths
         visible = camera.spheres_visible(centres, radii)
         screen_lengths = lengths * camera.pixels_per_metre(centres)
-        levels = choose_levels(screen_lengths, self.relative_edges, self.target_edge_px)
+        levels = choose_levels(screen_lengths, self.relative_errors, self.outline_tolerance_px)
         return np.where(visible, levels, -1)
 
     def draw(self, camera: Camera, poses: np.ndarray, lengths: np.ndarray) -> None:
