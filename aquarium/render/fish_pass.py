@@ -201,7 +201,10 @@ class FishPass:
         self.patterns.repeat_x = False  # along u: snout to tail, no wrap
         self.patterns.repeat_y = True  # around v: the seam v = 0 = 1 wraps
         self.patterns.build_mipmaps()
-        self.patterns.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        # One mip level per pixel, not a blend of two: on llvmpipe trilinear filtering costs
+        # 12 % of the frame with 100 fish, and the patterns are soft enough that the seams
+        # between levels do not show.
+        self.patterns.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
         # One instance row per fish; a frame's instance lists are rows of it, in draw order.
         info = appearance.info_rows()  # (K, 3, 4)
         looks = np.zeros((appearance.n_fish, INSTANCE_WIDTH), dtype=np.float32)
