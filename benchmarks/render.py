@@ -3,7 +3,7 @@
 Tank + fish, the perspective camera that shows the whole tank, poses advanced by the swimmer
 every frame as the app does, one ``read_rgba`` per frame (which waits for the GPU). Prints ONE
 JSON line: fps per fish count (and the empty tank), fish triangles drawn per frame, fish per
-level of detail, and where a frame's time goes (swimmer, control nets, GL submission, readback).
+level of detail, and where a frame's time goes (swimmer, ring frames, GL submission, readback).
 
 ``fps`` holds the camera still, as a viewer mostly does: the scene then reuses the shaded tank
 from the previous frame. ``fps_moving_camera`` orbits the camera a little every frame, so the
@@ -40,17 +40,17 @@ def measure(scene, target, camera, n_fish, length, seconds, repeats, moving=Fals
     if n_fish:
         scene.set_fish_looks(n_fish, seed=0)
     fish = scene.fish
-    nets_time = 0.0
-    original = fish.model.control_nets
+    frames_time = 0.0
+    original = fish._upload_frames
 
-    def timed_nets(*args, **kwargs):
-        nonlocal nets_time
+    def timed_frames(*args, **kwargs):
+        nonlocal frames_time
         start = time.perf_counter()
         out = original(*args, **kwargs)
-        nets_time += time.perf_counter() - start
+        frames_time += time.perf_counter() - start
         return out
 
-    fish.model.control_nets = timed_nets
+    fish._upload_frames = timed_frames
     step = 0
     try:
         def frame(clock):
@@ -76,18 +76,18 @@ def measure(scene, target, camera, n_fish, length, seconds, repeats, moving=Fals
         rates, clocks = [], []
         for _ in range(repeats):
             clock = {"swim": 0.0, "submit": 0.0, "readback": 0.0}
-            nets_time = 0.0
+            frames_time = 0.0
             frames, start = 0, time.perf_counter()
             while time.perf_counter() - start < seconds:
                 frame(clock)
                 frames += 1
             elapsed = time.perf_counter() - start
             rates.append(frames / elapsed)
-            clock["nets"] = nets_time
+            clock["frames"] = frames_time
             clocks.append({k: round(1000 * v / frames, 3) for k, v in clock.items()})
         check_gl_error(scene.ctx, "benchmark")
     finally:
-        fish.model.control_nets = original
+        del fish._upload_frames  # back to the class's method
     best = int(np.argmax(rates))
     return {
         "best": round(max(rates), 1),

@@ -144,61 +144,83 @@ class BodyNet:
 
     @cached_property
     def _centre_map(self) -> tuple[np.ndarray, np.ndarray]:
-        """Ring centres are linear in the link directions: ``centre = C @ tail + c0`` with
-        C (R, 5) in metres (at ``shape.length``) and c0 (R, 3), the snout for head rings."""
+        """Ring centres are linear in the link directions: in the fish frame
+        ``centre = C @ tail + snout · x`` with C (R, 5) in metres (at ``shape.length``) and
+        ``snout`` (R,) m along the head axis x, non-zero for head rings only."""
         base = self.shape.length
         spans = np.diff(JOINT_STATIONS) * base
         links = self.links
         coefficients = np.zeros((self.n_rings, len(spans)))
-        constant = np.zeros((self.n_rings, 3))
+        snout = np.zeros(self.n_rings)
         for r, k in enumerate(links):
             if k == 0:
-                constant[r, 0] = G_STATION * base  # the snout; the head axis starts there
+                snout[r] = G_STATION * base  # the snout; the head axis starts there
             coefficients[r, 1:k] = spans[1:k]  # from G along the links ahead of ring r
             coefficients[r, k] = (self.stations[r] - JOINT_STATIONS[k]) * base
-        return coefficients, constant
+        return coefficients, snout
 
     @cached_property
     def _left_map(self) -> np.ndarray:
         """(R, 5): ring r's scaled left half-axis is its half width times its link's left."""
         return np.eye(len(JOINT_STATIONS) - 1)[self.links] * self.half_width[:, None]
 
-    def _ring_frames(self, poses: np.ndarray, lengths: np.ndarray | None) -> np.ndarray:
-        """Ring frames (K, R, 3, 3) in the fish frame: rows are the ring centre, the scaled left
-        half-axis ``a · left`` and the scaled up half-axis ``b · up`` (metres)."""
-        tail, left = link_directions(link_angles(poses))  # (K, 5, 3) each
-        coefficients, constant = self._centre_map
-        frames = np.empty((len(poses), self.n_rings, 3, 3))
-        frames[:, :, 0] = coefficients @ tail + constant
-        frames[:, :, 1] = self._left_map @ left
-        frames[:, :, 2] = 0.0
-        frames[:, :, 2, 1] = self.half_height[None, :]  # up is +y for every link (no roll)
-        if lengths is not None:
-            scale = np.asarray(lengths, dtype=np.float64) / self.shape.length
-            frames *= np.broadcast_to(scale, poses.shape[:1])[:, None, None, None]
-        return frames
-
     @cached_property
     def _pattern(self) -> np.ndarray:
         """(8, 3): ring point j = pattern[j] @ frame, i.e. centre + cx·(a left) + cy·(b up)."""
         return np.concatenate([np.ones((RING, 1)), self.ring_pattern], axis=1)
 
-    def local_nets(self, poses: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
-        """Control nets in the fish frame (K, R, 8, 3), metres, G at the origin."""
+    def pose_basis(self, poses: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
+        """The 13 vectors (K, 13, 3) a fish's ring frames and control net are fixed
+        combinations of (:attr:`frame_map`), for poses (K, 9) and optional body lengths (K,)
+        metres: its five link directions (tail-wards) and their left sides, its x and y axes
+        (all in the world, scaled by length / shape.length) and G (m)."""
         poses = np.atleast_2d(np.asarray(poses, dtype=np.float64))
-        return self._pattern @ self._ring_frames(poses, lengths)
+        rotation = body_rotation(poses[:, RY], poses[:, RZ])  # (K, 3, 3) fish -> world
+        if lengths is not None:
+            scale = np.asarray(lengths, dtype=np.float64) / self.shape.length
+            rotation = rotation * np.broadcast_to(scale, poses.shape[:1])[:, None, None]
+        to_world = np.swapaxes(rotation, 1, 2)  # row vectors: world = local @ rotation^T
+        tail, left = link_directions(link_angles(poses))  # (K, 5, 3) each, fish frame
+        basis = np.empty((len(poses), 13, 3))
+        basis[:, 0:5] = tail @ to_world
+        basis[:, 5:10] = left @ to_world
+        basis[:, 10:12] = to_world[:, 0:2]  # the fish's x and y axes
+        basis[:, 12] = poses[:, POSITION]
+        return basis
+
+    def world_frames(self, poses: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
+        """Ring frames in the world (K, R, 3, 3), metres, for poses (K, 9) and optional body
+        lengths (K,) metres: rows are the ring centre, the scaled left half-axis ``a · left``
+        and the scaled up half-axis ``b · up``; ring point j is ``pattern[j] @ frame``. The
+        renderer assembles the points on the GPU from these (3 rows a ring instead of 8
+        points)."""
+        frames = self.frame_map @ self.pose_basis(poses, lengths)  # (K, 3 R, 3)
+        return frames.reshape(len(frames), self.n_rings, 3, 3)
 
     def control_nets(self, poses: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
         """World control nets (K, 8 R, 3) float64, metres, for poses (K, 9) and optional
         per-fish body lengths (K,) metres (a uniform scale about G; None = shape.length)."""
-        poses = np.atleast_2d(np.asarray(poses, dtype=np.float64))
-        frames = self._ring_frames(poses, lengths)
-        rotation = body_rotation(poses[:, RY], poses[:, RZ])  # (K, 3, 3)
-        # Rotate the ring frames, not the ring points: each point is linear in its frame.
-        count = len(poses)
-        frames = (frames.reshape(count, -1, 3) @ np.swapaxes(rotation, 1, 2)).reshape(frames.shape)
-        frames[:, :, 0] += poses[:, None, POSITION]
-        return (self._pattern @ frames).reshape(count, -1, 3)
+        return self._net_map @ self.pose_basis(poses, lengths)
+
+    @cached_property
+    def frame_map(self) -> np.ndarray:
+        """(3 R, 13): frame row ``3 r + i`` of every fish is this row times the fish's
+        :meth:`pose_basis` (rows: centre, scaled left, scaled up of each ring)."""
+        coefficients, snout = self._centre_map
+        out = np.zeros((self.n_rings, 3, 13))
+        out[:, 0, 0:5] = coefficients
+        out[:, 0, 10] = snout
+        out[:, 0, 12] = 1.0
+        out[:, 1, 5:10] = self._left_map
+        out[:, 2, 11] = self.half_height  # up is the fish's y for every link (no roll)
+        return out.reshape(-1, 13)
+
+    @cached_property
+    def _net_map(self) -> np.ndarray:
+        """(8 R, 13): net point ``8 r + j`` is ``pattern[j] @ frame r``, so this row times
+        the fish's :meth:`pose_basis`."""
+        frames = self.frame_map.reshape(self.n_rings, 3, 13)
+        return (self._pattern[None] @ frames).reshape(-1, 13)
 
 
 def _fit_half_axes(

@@ -8,22 +8,23 @@ UV = "in_uv"  # vec2
 COLOUR = "in_colour"  # vec4 (markers: per instance)
 OFFSET = "in_offset"  # vec3 per instance (marker cube centre, metres)
 
-# The fish. Bodies (aquarium.body.SeparableBody): per vertex the first ring and ring point
-# and the factors along and around; fins: 8 control-point indices and three weight sets over
-# them (position and the two in-plane tangents), four to an attribute.
-BODY_RING_POINT = "in_ring_point"  # ivec2: first ring, first ring point
+# The fish, over the rows of its ring frames (aquarium.render.fish_geometry). Bodies
+# (aquarium.body.SeparableBody): per vertex the first of its 4 rings, the factors along u and
+# the combinations of a ring's 3 frame rows around v; fins: 6 frame-row indices and three
+# weight sets over them (position and the two in-plane tangents), three to an attribute.
+BODY_RING = "in_ring"  # int: the first ring
 BODY_ALONG = ("in_along", "in_along_du", "in_along_dv")  # vec4 each
-BODY_AROUND = ("in_around", "in_around_dv")  # vec3 each
-FIN_INDICES = ("in_index0", "in_index1")  # ivec4 each
-FIN_WEIGHTS = ("in_weight0", "in_weight1", "in_du0", "in_du1", "in_dv0", "in_dv1")  # vec4 each
+BODY_AROUND = ("in_around", "in_around_dv")  # vec3 each, over centre, left, up
+FIN_INDICES = ("in_index0", "in_index1")  # ivec3 each
+FIN_WEIGHTS = ("in_weight0", "in_weight1", "in_du0", "in_du1", "in_dv0", "in_dv1")  # vec3 each
 FISH_UV = UV  # vec2: body u along, v around; fins along the fin, base -> tip
 
-BODY_VERTEX = (BODY_RING_POINT, *BODY_ALONG, *BODY_AROUND, FISH_UV)
+BODY_VERTEX = (BODY_RING, *BODY_ALONG, *BODY_AROUND, FISH_UV)
 """The per-vertex body attributes, in the order the vertex buffer interleaves them."""
 FIN_VERTEX = (*FIN_INDICES, *FIN_WEIGHTS, FISH_UV)
 """The per-vertex fin attributes, in the order the vertex buffer interleaves them."""
 
-# Per instance: the fish's row in the control-net texture and its looks.
+# Per instance: the fish's row in the ring-frame texture and its looks.
 FISH_INSTANCE = "in_fish"  # int
 FISH_MATERIAL = "in_material"  # vec4: pattern layer, mirrored, specular, shininess
 FISH_FIN_COLOUR = "in_fin_colour"  # vec4: fin rgb, opacity

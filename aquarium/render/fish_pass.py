@@ -1,11 +1,12 @@
 """The fish on the GPU: N deforming NURBS bodies, instanced, one draw per level of detail.
 
-Per frame the only uploads are the control nets of all fish (one RGBA32F texture, a row per
-fish) and, per level, the instance rows of the fish drawn at that level (index and looks);
-the vertex shaders evaluate the surface exactly from constant per-vertex factors
-(:mod:`aquarium.render.fish_geometry`). Bodies are drawn first, opaque, nearest first; fins
-after them, single plates without culling, blended and without depth writes, farthest first,
-so a fin never hides the body behind it and fins read as translucent.
+Per frame the only uploads are the ring frames of all fish (one RGBA32F texture, a row per
+fish, 3 texels a ring: 54 where the control net has 144 points) and, per level, the instance
+rows of the fish drawn at that level (index and looks); the vertex shaders evaluate the
+surface exactly from constant per-vertex factors (:mod:`aquarium.render.fish_geometry`).
+Bodies are drawn first, opaque, nearest first; fins after them, single plates without
+culling, blended and without depth writes, farthest first, so a fin never hides the body
+behind it and fins read as translucent.
 """
 
 from __future__ import annotations
@@ -16,7 +17,6 @@ import moderngl
 import numpy as np
 
 from aquarium.body import FishModel
-from aquarium.body.net import RING
 from aquarium.pose import POSITION
 from aquarium.render import attributes as attr
 from aquarium.render.appearance import FishAppearance
@@ -35,7 +35,7 @@ from aquarium.render.lod import (
 from aquarium.render.shaders import create_program
 from aquarium.render.uniforms import FRAME
 
-NETS_UNIT, PATTERNS_UNIT = 1, 3
+FRAMES_UNIT, PATTERNS_UNIT = 1, 3
 # Per-instance rows: the fish index (its int32 bits) and its looks, attributes.INSTANCE order.
 INSTANCE_FORMATS = ("1i", "4f", "4f", "3f")
 INSTANCE_WIDTH = 12  # float32 columns of an instance row
@@ -104,11 +104,10 @@ class FishPass:
         body_attributes = (*attr.BODY_VERTEX, attr.FISH_INSTANCE, attr.FISH_MATERIAL,
                            attr.FISH_TINT)
         self.body_program = create_program(
-            ctx, "fish_body.vert", "fish.frag", defines={"RING_POINTS": RING},
-            attributes=body_attributes,
+            ctx, "fish_body.vert", "fish.frag", attributes=body_attributes,
         )
         self.body_lit_program = create_program(
-            ctx, "fish_body.vert", "fish.frag", defines={"RING_POINTS": RING, "VERTEX_LIT": 1},
+            ctx, "fish_body.vert", "fish.frag", defines={"VERTEX_LIT": 1},
             attributes=body_attributes,
         )
         self.fin_program = create_program(
@@ -118,14 +117,14 @@ class FishPass:
         )
         for program in (self.body_program, self.body_lit_program, self.fin_program):
             FRAME.bind(program)
-            program["u_nets"] = NETS_UNIT
+            program["u_frames"] = FRAMES_UNIT
         for program in (self.body_program, self.body_lit_program):
             program["u_patterns"] = PATTERNS_UNIT
         self.vertex_lit_from = vertex_lit_from
 
         self.levels: list[_Level] = []
         for mesh in self.meshes:
-            geometry = level_geometry(mesh)
+            geometry = level_geometry(mesh, model.net)
             self.levels.append(_Level(
                 body_vertices=ctx.buffer(geometry.body_rows.tobytes()),
                 body=ctx.buffer(geometry.body_triangles.tobytes()),
@@ -142,7 +141,11 @@ class FishPass:
         self.relative_radius = BOUND_MARGIN * np.linalg.norm(finest, axis=1).max() / length
 
         self.capacity = 0
-        self.nets: moderngl.Texture | None = None
+        self.frames: moderngl.Texture | None = None
+        self.frame_rows = 3 * model.net.n_rings
+        self._frame_map = model.net.frame_map.astype(np.float32)
+        self._staging = np.zeros((0, self.frame_rows, 4), dtype=np.float32)
+        self._basis = np.zeros((0, 13, 4), dtype=np.float32)
         self.patterns: moderngl.TextureArray | None = None
         self.appearance: FishAppearance | None = None
         self._looks = np.zeros((0, INSTANCE_WIDTH), dtype=np.float32)
@@ -156,13 +159,12 @@ class FishPass:
         if n_fish <= self.capacity:
             return
         capacity = max(16, 1 << int(np.ceil(np.log2(n_fish))))
-        if self.nets is not None:
-            self.nets.release()
+        if self.frames is not None:
+            self.frames.release()
         # RGBA, not RGB: llvmpipe fetches 16-byte texels faster than 12-byte ones (measured
         # ~10 % of the frame with 100 fish); the fourth channel is unused.
-        self.nets = self.ctx.texture((self.model.n_control, capacity), 4, dtype="f4")
-        self.nets.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        self._nets_staging = np.zeros((capacity, self.model.n_control, 4), dtype=np.float32)
+        self.frames = self.ctx.texture((self.frame_rows, capacity), 4, dtype="f4")
+        self.frames.filter = (moderngl.NEAREST, moderngl.NEAREST)
         fin_instance = instance_format(self.fin_program)
         row_bytes = 4 * INSTANCE_WIDTH
         for index, level in enumerate(self.levels):
@@ -246,12 +248,7 @@ class FishPass:
         order, starts = bin_by_level(levels, len(self.levels), camera.view_depth(centres))
         if len(order) == 0:
             return
-        nets = self.model.control_nets(poses, lengths)
-        # Converted into a buffer kept between frames and handed to GL without another copy.
-        staging = self._nets_staging[:k]
-        np.copyto(staging[..., :3], nets, casting="same_kind")
-        self.nets.write(staging, viewport=(0, 0, nets.shape[1], k))
-
+        self._upload_frames(poses, lengths)
         counts = np.diff(starts)
         self.fish_per_level[:] = counts
         rows = self._looks[order]
@@ -263,7 +260,7 @@ class FishPass:
                 self.triangles_drawn += int(count) * (level.body_triangles + level.fin_triangles)
 
         ctx = self.ctx
-        self.nets.use(NETS_UNIT)
+        self.frames.use(FRAMES_UNIT)
         self.patterns.use(PATTERNS_UNIT)
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         for level, count in zip(self.levels, counts, strict=True):
@@ -281,12 +278,27 @@ class FishPass:
         ctx.disable(moderngl.BLEND)
         ctx.enable(moderngl.CULL_FACE)
 
+    def _upload_frames(self, poses: np.ndarray, lengths: np.ndarray) -> None:
+        """Write the ring frames of fish ``poses`` (K, 9) into the first K texture rows.
+
+        A float32 product straight into buffers kept between frames (xyz and an unused w per
+        texel), so no per-frame temporaries of the frames' size are allocated: fresh pages
+        cost the kernel's zeroing."""
+        k = len(poses)
+        if len(self._staging) != k:
+            self._staging = np.zeros((k, self.frame_rows, 4), dtype=np.float32)
+            self._basis = np.zeros((k, 13, 4), dtype=np.float32)
+        np.copyto(self._basis[..., :3], self.model.net.pose_basis(poses, lengths),
+                  casting="same_kind")
+        np.matmul(self._frame_map, self._basis, out=self._staging)
+        self.frames.write(self._staging, viewport=(0, 0, self.frame_rows, k))
+
     def release(self) -> None:
         for level in self.levels:
             for obj in level.resources():
                 if obj is not None:
                     obj.release()
-        for obj in (self.nets, self.patterns, self.body_program, self.body_lit_program,
+        for obj in (self.frames, self.patterns, self.body_program, self.body_lit_program,
                     self.fin_program):
             if obj is not None:
                 obj.release()

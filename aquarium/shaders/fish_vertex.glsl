@@ -10,9 +10,11 @@
 //   - FINS: thin plates, lit per vertex from the side in view; the pixel gets v_colour.
 // Needs frame_block.glsl and lighting.glsl included first.
 
-uniform sampler2D u_nets;  // RGBA32F (a unused), texel (control point, fish): world position, metres
+// RGBA32F (a unused), texel (3 ring + row, fish): the fish's ring frames in the world,
+// metres; rows are the ring's centre, scaled left and scaled up half-axes.
+uniform sampler2D u_frames;
 
-in int in_fish;            // the fish's row in u_nets
+in int in_fish;            // the fish's row in u_frames
 in vec4 in_material;       // pattern layer, mirrored, specular, shininess
 in vec4 in_fin_colour;     // fin rgb, opacity
 in vec3 in_tint;           // multiplier on the pattern colours
@@ -35,8 +37,8 @@ flat out vec2 v_highlight; // specular, shininess
 #endif
 flat out int v_fish;
 
-vec3 net_point(int index) {
-    return texelFetch(u_nets, ivec2(index, in_fish), 0).xyz;
+vec3 frame_row(int row) {
+    return texelFetch(u_frames, ivec2(row, in_fish), 0).xyz;
 }
 
 void emit_vertex(vec3 position, vec3 tangent_u, vec3 tangent_v, vec2 uv) {
