@@ -155,7 +155,7 @@ class FishPass:
     # -- resources ------------------------------------------------------------------------
 
     def _ensure_capacity(self, n_fish: int) -> None:
-        """Grow the control-net texture and instance buffers (doubling) to hold ``n_fish``."""
+        """Grow the ring-frame texture and instance buffers (doubling) to hold ``n_fish``."""
         if n_fish <= self.capacity:
             return
         capacity = max(16, 1 << int(np.ceil(np.log2(n_fish))))

@@ -1,4 +1,4 @@
-// What both fish vertex shaders share: the per-instance inputs, the control-net texture and
+// What both fish vertex shaders share: the per-instance inputs, the ring-frame texture and
 // the outputs. A fish covers few pixels per vertex, and its light and water change slowly
 // over the body, so everything that does not need a pixel's own normal is done per vertex and
 // folded into as few outputs as possible: on a software rasteriser each interpolated float
