@@ -113,7 +113,10 @@ class TankPass:
         self.gravel = ctx.texture(pixels.shape[1::-1], 3, pixels.tobytes())
         self.gravel.build_mipmaps()
         self.gravel.repeat_x = self.gravel.repeat_y = True
-        self.gravel.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        # One mip level per pixel, as for the fish patterns: with a moving camera (the tank
+        # redrawn every frame) trilinear filtering costs ~14 % of the empty tank's frame on
+        # llvmpipe, and on gravel the seams between levels do not show.
+        self.gravel.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
         self.program["u_gravel"] = 0
         self.program["u_gravel_tile"] = GRAVEL_TILE_M
 
