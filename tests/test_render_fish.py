@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -251,3 +253,34 @@ def test_vertex_lit_levels_shade_like_per_pixel_lighting(ctx, scene):
     assert difference.mean() < 6.0
     assert np.percentile(difference, 95) < 25.0
     assert rgb_a[mask_a].std() > 10  # shaded and patterned, not flat
+
+
+def test_moving_still_and_cached_frames_draw_the_same_picture(ctx, scene):
+    # Three ways to a frame: a camera that just moved (bodies before the tank), the first
+    # still frame (tank alone, kept) and the frames after it (tank copied from the cache).
+    # They must give one picture.
+    camera = OrbitCamera.fit_tank((480, 270))
+    target = RenderTarget(ctx, camera.size)
+    n = 12
+    scene.set_fish_looks(n, seed=8)
+    rng = np.random.default_rng(8)
+    poses = np.zeros((n, 9))
+    poses[:, :3] = rng.uniform([-0.35, 0.05, -0.15], [0.35, 0.4, 0.15], (n, 3))
+    poses[:, 3] = rng.uniform(-np.pi, np.pi, n)
+    poses[:, 5:] = rng.uniform(-0.3, 0.3, (n, 4))
+    lengths = np.full(n, 0.2)
+    try:
+        scene.render(target, camera)
+        empty = target.read_rgb().astype(int)
+        # The camera was elsewhere, then holds still for three frames.
+        scene.render(target, dataclasses.replace(camera, yaw=camera.yaw + 0.2), poses, lengths)
+        pictures = []
+        for _ in range(3):
+            scene.render(target, camera, poses, lengths)
+            pictures.append(target.read_rgb().astype(int))
+    finally:
+        target.release()
+    moved, first_still, cached = pictures
+    assert (np.abs(moved - empty).max(axis=2) > 30).mean() > 0.05  # the fish are there
+    for picture in (first_still, cached):
+        assert np.abs(picture - moved).max() <= 1

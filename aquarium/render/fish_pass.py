@@ -228,8 +228,16 @@ class FishPass:
         return np.where(visible, levels, -1)
 
     def draw(self, camera: Camera, poses: np.ndarray, lengths: np.ndarray) -> None:
-        """Draw fish ``poses`` (K, 9) radians of ``lengths`` (K,) m; K may not exceed the
-        appearance's fish count. The frame block must be bound and the target in use."""
+        """Draw fish ``poses`` (K, 9) radians of ``lengths`` (K,) m: :meth:`prepare`, then
+        :meth:`draw_bodies` and :meth:`draw_fins`."""
+        self.prepare(camera, poses, lengths)
+        self.draw_bodies()
+        self.draw_fins()
+
+    def prepare(self, camera: Camera, poses: np.ndarray, lengths: np.ndarray) -> None:
+        """Choose levels and upload the frames and instance lists of fish ``poses`` (K, 9)
+        radians of ``lengths`` (K,) m for ``camera``; K may not exceed the appearance's fish
+        count. Drawing follows with :meth:`draw_bodies` and :meth:`draw_fins`."""
         poses = np.asarray(poses, dtype=np.float64).reshape(-1, 9)
         lengths = np.asarray(lengths, dtype=np.float64).reshape(-1)
         k = len(poses)
@@ -259,20 +267,33 @@ class FishPass:
                 level.fin_instances.write(np.ascontiguousarray(chosen[::-1]))
                 self.triangles_drawn += int(count) * (level.body_triangles + level.fin_triangles)
 
-        ctx = self.ctx
+    def draw_bodies(self) -> None:
+        """Draw the prepared fish's bodies, opaque. The frame block must be bound and the
+        target in use."""
+        if not self.fish_per_level.any():
+            return
         self.frames.use(FRAMES_UNIT)
         self.patterns.use(PATTERNS_UNIT)
-        ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        for level, count in zip(self.levels, counts, strict=True):
+        self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        for level, count in zip(self.levels, self.fish_per_level, strict=True):
             if count and level.body_triangles:
                 level.body_vao.render(moderngl.TRIANGLES, instances=int(count))
-        # Fins: one plate seen from either side, so no culling; translucent, so blended and
-        # without depth writes, coarse levels (far fish) first.
+
+    def draw_fins(self) -> None:
+        """Draw the prepared fish's fins, after everything opaque: one plate seen from either
+        side, so no culling; translucent, so blended and without depth writes, coarse levels
+        (far fish) first."""
+        if not self.fish_per_level.any():
+            return
+        ctx = self.ctx
+        self.frames.use(FRAMES_UNIT)
+        ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         with translucent_writes(ctx.fbo, ids=True):  # a fin's ID marks the fish it belongs to
-            for level, count in reversed(list(zip(self.levels, counts, strict=True))):
+            for level, count in reversed(list(zip(self.levels, self.fish_per_level,
+                                                  strict=True))):
                 if count and level.fin_triangles:
                     level.fins_vao.render(moderngl.TRIANGLES, instances=int(count))
         ctx.disable(moderngl.BLEND)

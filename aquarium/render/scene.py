@@ -71,6 +71,7 @@ class Scene:
         # The tank is static: for an unmoved camera its shaded pixels and depth are copied
         # from the last frame's, which on a software rasteriser saves most of a frame (fill).
         self._background: tuple[bytes, tuple, moderngl.Framebuffer] | None = None
+        self._last_key: tuple[bytes, tuple] | None = None  # the camera and target last drawn
 
     def set_fish_looks(self, n_fish: int, seed: int = 0) -> FishAppearance:
         """Give ``n_fish`` fish their varieties and patterns (seeded); returns them."""
@@ -112,40 +113,56 @@ class Scene:
         # A blit would also write the integer ID attachment, which GL forbids from a colour
         # source, so targets with IDs always draw the tank.
         cacheable = len(framebuffer.color_attachments) == 1
-        if cacheable and self._background_matches(framebuffer, camera):
-            self.ctx.copy_framebuffer(framebuffer, self._background[2])
-            framebuffer.use()
-            self.ctx.viewport = (0, 0, *camera.size)
-        else:
-            if isinstance(target, RenderTarget):
-                target.clear(self.lighting.background)
-            else:
-                target.use()
-                target.clear(*self.lighting.background, 1.0, depth=1.0)
-            self.ctx.viewport = (0, 0, *camera.size)
-            self.tank_pass.draw_opaque()
-            if cacheable:
-                self._store_background(framebuffer, camera)
+        key = self._key(framebuffer, camera)
+        fish = self.fish
         if poses is not None and len(poses):
             poses = np.asarray(poses, dtype=np.float64).reshape(-1, 9)
             if lengths is None:
-                lengths = np.full(len(poses), self.fish.model.shape.length)
-            self.fish.draw(camera, poses, np.asarray(lengths, dtype=np.float64))
+                lengths = np.full(len(poses), fish.model.shape.length)
+            fish.prepare(camera, poses, np.asarray(lengths, dtype=np.float64))
         else:
-            self.fish.triangles_drawn = 0
+            fish.prepare(camera, np.zeros((0, 9)), np.zeros(0))
+        if cacheable and self._background_matches(key):
+            self.ctx.copy_framebuffer(framebuffer, self._background[2])
+            framebuffer.use()
+            self.ctx.viewport = (0, 0, *camera.size)
+            fish.draw_bodies()
+        elif cacheable and key == self._last_key:
+            # The camera has held still since the last frame: draw the tank alone once more
+            # and keep it for the frames that follow.
+            self._clear(target)
+            self.ctx.viewport = (0, 0, *camera.size)
+            self.tank_pass.draw_opaque()
+            self._store_background(framebuffer, key)
+            fish.draw_bodies()
+        else:
+            # A moving camera (or a target with IDs): the bodies first, so the tank's pixels
+            # behind them fail the depth test before they are shaded.
+            self._clear(target)
+            self.ctx.viewport = (0, 0, *camera.size)
+            fish.draw_bodies()
+            self.tank_pass.draw_opaque()
+        fish.draw_fins()
+        self._last_key = key
+
+    def _clear(self, target: RenderTarget | moderngl.Framebuffer) -> None:
+        if isinstance(target, RenderTarget):
+            target.clear(self.lighting.background)
+        else:
+            target.use()
+            target.clear(*self.lighting.background, 1.0, depth=1.0)
 
     def _key(self, framebuffer: moderngl.Framebuffer, camera: Camera) -> tuple[bytes, tuple]:
         return camera.view_projection.tobytes() + camera.ray_uniform.tobytes(), (
             framebuffer.size, framebuffer.samples)
 
-    def _background_matches(self, framebuffer: moderngl.Framebuffer, camera: Camera) -> bool:
-        if self._background is None:
-            return False
-        view, shape = self._key(framebuffer, camera)
-        return self._background[0] == view and self._background[1] == shape
+    def _background_matches(self, key: tuple[bytes, tuple]) -> bool:
+        return self._background is not None and self._background[:2] == key
 
-    def _store_background(self, framebuffer: moderngl.Framebuffer, camera: Camera) -> None:
-        view, shape = self._key(framebuffer, camera)
+    def _store_background(
+        self, framebuffer: moderngl.Framebuffer, key: tuple[bytes, tuple]
+    ) -> None:
+        view, shape = key
         if self._background is None or self._background[1] != shape:
             self._release_background()
             size, samples = shape
