@@ -8,7 +8,7 @@ import pytest
 
 from aquarium.body import FishModel
 from aquarium.body.mesh import PART_FIN
-from aquarium.render.fish_geometry import FIN_TERMS, frame_pattern, level_geometry
+from aquarium.render.fish_geometry import FIN_TERMS, level_geometry
 from aquarium.render.lod import RENDER_LEVELS
 
 # A bent, pitched, turned fish of a non-default length, so every ring has its own frame.
@@ -24,7 +24,7 @@ def model():
 def test_world_frames_give_the_control_net(model):
     frames = model.net.world_frames(POSE[None], np.array([LENGTH]))[0]  # (R, 3, 3)
     net = model.control_nets(POSE[None], np.array([LENGTH]))[0].reshape(-1, 8, 3)
-    np.testing.assert_allclose(frame_pattern(model.net) @ frames, net, atol=1e-15)
+    np.testing.assert_allclose(model.net.frame_pattern @ frames, net, atol=1e-15)
     # The two half-axes of every ring are perpendicular (no roll, bends about the up axis).
     np.testing.assert_allclose(np.einsum("rd,rd->r", frames[:, 1], frames[:, 2]), 0, atol=1e-15)
 

@@ -165,8 +165,9 @@ class BodyNet:
         return np.eye(len(JOINT_STATIONS) - 1)[self.links] * self.half_width[:, None]
 
     @cached_property
-    def _pattern(self) -> np.ndarray:
-        """(8, 3): ring point j = pattern[j] @ frame, i.e. centre + cx·(a left) + cy·(b up)."""
+    def frame_pattern(self) -> np.ndarray:
+        """(8, 3): ring point j = frame_pattern[j] @ frame, i.e. centre + cx·(a left) +
+        cy·(b up) for a ring frame (centre, scaled left, scaled up)."""
         return np.concatenate([np.ones((RING, 1)), self.ring_pattern], axis=1)
 
     def pose_basis(self, poses: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
@@ -220,7 +221,7 @@ class BodyNet:
         """(8 R, 13): net point ``8 r + j`` is ``pattern[j] @ frame r``, so this row times
         the fish's :meth:`pose_basis`."""
         frames = self.frame_map.reshape(self.n_rings, 3, 13)
-        return (self._pattern[None] @ frames).reshape(-1, 13)
+        return (self.frame_pattern[None] @ frames).reshape(-1, 13)
 
 
 def _fit_half_axes(

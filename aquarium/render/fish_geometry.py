@@ -42,11 +42,6 @@ class LevelGeometry:
     fin_triangles: np.ndarray
 
 
-def frame_pattern(net: BodyNet) -> np.ndarray:
-    """(8, 3): ring point j = ``frame_pattern[j] @ (centre, scaled left, scaled up)``."""
-    return np.concatenate([np.ones((RING, 1)), net.ring_pattern], axis=1)
-
-
 def level_geometry(mesh: FishMesh, net: BodyNet) -> LevelGeometry:
     """Split ``mesh`` (built on ``net``) into factored body rows and single-sided fin rows,
     both over ring-frame rows."""
@@ -56,7 +51,7 @@ def level_geometry(mesh: FishMesh, net: BodyNet) -> LevelGeometry:
     vb = sep.n_vertices
     if not np.all(mesh.part[:vb] == PART_BODY) or not np.all(mesh.part[vb:] == PART_FIN):
         raise ValueError("the mesh's body vertices must come first, then the fins")
-    pattern = frame_pattern(net)
+    pattern = net.frame_pattern
     ring_points = pattern[(sep.point[:, None] + np.arange(sep.around.shape[1])) % RING]
     around = np.einsum("vk,vkc->vc", sep.around, ring_points)
     around_dv = np.einsum("vk,vkc->vc", sep.around_dv, ring_points)

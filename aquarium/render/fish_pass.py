@@ -142,10 +142,10 @@ class FishPass:
 
         self.capacity = 0
         self.frames: moderngl.Texture | None = None
-        self.frame_rows = 3 * model.net.n_rings
-        self._frame_map = model.net.frame_map.astype(np.float32)
+        self._frame_map = model.net.frame_map.astype(np.float32)  # (frame rows, basis)
+        self.frame_rows = len(self._frame_map)
         self._staging = np.zeros((0, self.frame_rows, 4), dtype=np.float32)
-        self._basis = np.zeros((0, 13, 4), dtype=np.float32)
+        self._basis = np.zeros((0, self._frame_map.shape[1], 4), dtype=np.float32)
         self.patterns: moderngl.TextureArray | None = None
         self.appearance: FishAppearance | None = None
         self._looks = np.zeros((0, INSTANCE_WIDTH), dtype=np.float32)
@@ -308,7 +308,7 @@ class FishPass:
         k = len(poses)
         if len(self._staging) != k:
             self._staging = np.zeros((k, self.frame_rows, 4), dtype=np.float32)
-            self._basis = np.zeros((k, 13, 4), dtype=np.float32)
+            self._basis = np.zeros((k, self._frame_map.shape[1], 4), dtype=np.float32)
         np.copyto(self._basis[..., :3], self.model.net.pose_basis(poses, lengths),
                   casting="same_kind")
         np.matmul(self._frame_map, self._basis, out=self._staging)
