@@ -2,7 +2,7 @@
 
 The main figures are for the hand-constructed test library (comparable with earlier runs);
 ``default_library`` repeats them for the packaged default library
-(``aquarium/assets/default-library.json``, segmented from the procedural swimmer: captured-like
+(``assets/default-library.json``, segmented from the procedural swimmer: captured-like
 motion with short segments, so more fish choose a next segment each frame; built the same way
 in memory if the asset is missing). ``fallbacks`` counts selections, over all runs, where not
 even a recovery path fitted (the scheduler's last resort, which the tank rule should never need;

@@ -133,8 +133,11 @@ def test_a_failed_video_leaves_no_file(tmp_path):
     assert not list(tmp_path.iterdir())
 
 
-def test_module_paths_do_not_depend_on_the_working_directory():
-    # The shaders are package data: found relative to the package, wherever we run from.
-    import aquarium.render.shaders as shaders
+def test_module_paths_do_not_depend_on_the_working_directory(tmp_path, monkeypatch):
+    # The shaders are package data: found through the package, wherever we run from.
+    from aquarium.render import shaders
 
-    assert Path(shaders.__file__).parent.parent.joinpath("shaders", "fish_body.vert").is_file()
+    monkeypatch.chdir(tmp_path)
+    shaders.read_shader_file.cache_clear()
+    text = shaders.read_shader_file("fish_body.vert")
+    assert text == (Path(__file__).resolve().parents[1] / "shaders" / "fish_body.vert").read_text()

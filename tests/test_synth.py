@@ -125,7 +125,7 @@ def test_default_library_pitch_is_continuous_at_every_joint(tmp_path):
 
 
 def test_default_library_asset_is_packaged_segmented_motion():
-    asset = resources.files("aquarium") / "assets" / DEFAULT_LIBRARY_ASSET
+    asset = resources.files("aquarium.assets") / DEFAULT_LIBRARY_ASSET
     assert asset.is_file()
     assert len(asset.read_bytes()) < 1_000_000
     library = read_default_library()

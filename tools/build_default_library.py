@@ -1,4 +1,4 @@
-"""Build ``aquarium/assets/default-library.json``, the library ``aquarium synth`` uses by default.
+"""Build ``assets/default-library.json``, the library ``aquarium synth`` uses by default.
 
 A stand-in source of motion until a library extracted from video exists. One fish swims a
 seeded track with the procedural swimmer (:class:`aquarium.motion.swimmer.Swimmer`, carp
@@ -32,7 +32,7 @@ from aquarium.motion.library import write_library
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.synthetic_library import DEFAULT_LIBRARY_ASSET, swum_library
 
-ASSET = Path(__file__).resolve().parents[1] / "aquarium" / "assets" / DEFAULT_LIBRARY_ASSET
+ASSET = Path(__file__).resolve().parents[1] / "assets" / DEFAULT_LIBRARY_ASSET
 FRAMES = 6000  # 200 s at 30 fps: every kind of segment many times, about 0.6 MB
 SEED = 1
 BODY_LENGTH_M = 0.2  # the swimmer's and `aquarium segment`'s default fish

@@ -1,6 +1,6 @@
 """``aquarium synth``: chain library segments into pose tracks for K fish (paper 4.2, 5).
 
-Without ``--library`` the packaged default library is used (``aquarium/assets/
+Without ``--library`` the packaged default library is used (``assets/
 default-library.json``, segmented from the procedural swimmer until a library extracted from
 video exists; see tools/build_default_library.py).
 """

@@ -173,9 +173,10 @@ def swum_library(
 
 
 def read_default_library() -> SegmentLibrary:
-    """The packaged default library (``aquarium/assets/default-library.json``), found through
-    importlib.resources so that it works from a wheel as well as from a checkout."""
-    resource = resources.files("aquarium") / "assets" / DEFAULT_LIBRARY_ASSET
+    """The packaged default library (``assets/default-library.json``, shipped as
+    ``aquarium.assets``), found through importlib.resources so that it works from a wheel as
+    well as from a checkout."""
+    resource = resources.files("aquarium.assets") / DEFAULT_LIBRARY_ASSET
     with resources.as_file(resource) as path:
         return read_library(path)
 

@@ -3,7 +3,7 @@
 PNG goes through OpenCV (its PNG encoder is deterministic: the same pixels give the same
 bytes). MP4 is H.264 through the ffmpeg that imageio-ffmpeg carries where it is available,
 else MPEG-4 part 2 (``mp4v``) through OpenCV, whose bundled FFmpeg has no H.264 encoder
-(NOTES-GL.md). Either way frames go to a temporary file beside the target, renamed into place
+(docs/GL-NOTES.md). Either way frames go to a temporary file beside the target, renamed into place
 only when the video is complete.
 """
 

@@ -5,7 +5,7 @@ level's straight edges, relative to the body length (:func:`aquarium.body.mesh.c
 measured once on a straight and a bent fish). A fish is drawn with the coarsest level whose
 error on screen stays within a tolerance in pixels, so outlines look smooth at any size while
 small fish cost few triangles (on a software rasteriser the cost is per triangle and per 4 x 4
-block a triangle touches, NOTES-GL.md).
+block a triangle touches, docs/GL-NOTES.md).
 """
 
 from __future__ import annotations

@@ -1,4 +1,5 @@
-"""GLSL sources loaded by name from ``aquarium/shaders/``, with ``#include`` and ``#define``.
+"""GLSL sources loaded by name from ``shaders/`` (shipped as ``aquarium.shaders``), with
+``#include`` and ``#define``.
 
 Shader files ship inside the package (they are package data), so they are found through
 :mod:`importlib.resources`, never through the working directory. Every file must start with a
@@ -35,7 +36,7 @@ class ShaderError(RuntimeError):
 
 
 def register_generated(name: str, source: str) -> None:
-    """Make ``source`` available under ``name``, as if it were a file in ``aquarium/shaders``.
+    """Make ``source`` available under ``name``, as if it were a file in ``shaders/``.
 
     Used for declarations derived from Python (the std140 uniform blocks, included without a
     ``#version`` line) so that the Python and GLSL sides cannot drift apart.
@@ -46,12 +47,12 @@ def register_generated(name: str, source: str) -> None:
 
 @lru_cache(maxsize=128)
 def read_shader_file(name: str) -> str:
-    """The text of ``aquarium/shaders/<name>``; :class:`ShaderError` if it does not exist."""
-    path = resources.files("aquarium").joinpath("shaders", name)
+    """The text of ``shaders/<name>``; :class:`ShaderError` if it does not exist."""
+    path = resources.files("aquarium.shaders").joinpath(name)
     try:
         return path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise ShaderError(f"shader file {name!r} not found in aquarium/shaders") from None
+        raise ShaderError(f"shader file {name!r} not found in aquarium.shaders") from None
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,7 @@
 // the outputs. A fish covers few pixels per vertex, and its light and water change slowly
 // over the body, so everything that does not need a pixel's own normal is done per vertex and
 // folded into as few outputs as possible: on a software rasteriser each interpolated float
-// costs set-up per triangle and work per pixel (NOTES-GL.md).
+// costs set-up per triangle and work per pixel (docs/GL-NOTES.md).
 //   - default (the levels for big fish): the normal and the view direction are interpolated,
 //     the lighting and highlight are per pixel;
 //   - VERTEX_LIT (fish a few dozen pixels long): the lighting is per vertex as well, folded
