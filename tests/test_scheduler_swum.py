@@ -124,7 +124,8 @@ def test_allowed_moves_are_safe_and_end_recoverable():
     heading = rng.uniform(-np.pi, np.pi, n)
     move = rng.integers(0, 2 * db.n_segments, n)
     fish = np.zeros(n, dtype=np.int64)
-    ok, end, end_heading = s.allowed(fish, start, heading, move)
+    ok = s.rule.allowed(s.lower[fish], s.upper[fish], s.scale[fish], start, heading, move)
+    end, end_heading = end_state(db, start, heading, move, s.scale[fish])
     assert 0.05 < ok.mean() < 0.95
     seg, flip = move_segment(move[ok]), move_flip(move[ok])
     local = db.track[seg] * np.stack([np.ones_like(flip), flip, np.ones_like(flip)], -1)[:, None]

@@ -14,10 +14,15 @@ successor may be, so the pitch continues across the joint. It picks among those 
 the tank rule (:mod:`aquarium.motion.scheduler_tank`: safe, and ending in a recoverable state,
 tested by one lookup per candidate in a per (segment, heading sector) table): at random (paper
 4.2.2, by rejection sampling, which is uniform over the allowed moves), or,
-while it seeks a control point, by the steering planner (:mod:`aquarium.motion.steering`). Only
-fish at a segment end do selection work, all of them together in arrays; the per-frame work for
-every fish is one row gather from the packed poses and its placement, written into preallocated
-buffers.
+while it seeks a control point of its queue (:mod:`aquarium.motion.control_points`), by the
+steering planner (:mod:`aquarium.motion.steering`, which reads a :class:`PlanRequest` of plain
+arrays and answers scored candidate moves). Only fish at a segment end do selection work, all of
+them together in arrays; the per-frame work for every fish is one row gather from the packed
+poses and its placement, written into preallocated buffers.
+
+Every fish draws its random numbers from a stream of its own
+(:mod:`aquarium.motion.fish_random`), so fish can be added and removed while the others go on
+exactly as they would have.
 """
 
 from __future__ import annotations
@@ -25,6 +30,8 @@ from __future__ import annotations
 import numpy as np
 
 from aquarium.errors import AquariumError
+from aquarium.motion import fish_random
+from aquarium.motion.control_points import ARRIVE_RADIUS_M, ControlQueues
 from aquarium.motion.graph import SegmentGraph, build_graph
 from aquarium.motion.library import SegmentLibrary
 from aquarium.motion.scheduler_database import (
@@ -35,6 +42,7 @@ from aquarium.motion.scheduler_database import (
 )
 from aquarium.motion.scheduler_recovery import build_paths, find_orbits, recovery_move
 from aquarium.motion.scheduler_tank import (
+    TankRule,
     box_room,
     end_state,
     heading_sector,
@@ -43,6 +51,7 @@ from aquarium.motion.scheduler_tank import (
     rotate_y,
     sector_bounds,
 )
+from aquarium.motion.steering import STALL_FRAMES, PlanRequest, Steering
 from aquarium.pose import GX, GY, GZ, POSITION, RY, RZ
 from aquarium.tank import DEFAULT_TANK, Tank
 
@@ -54,6 +63,12 @@ REJECTION_DRAWS = 6
 # Moves tested in the second round for a fish whose first draws all failed (see _choose_any).
 SEARCH_MOVES = 32
 START_TRIES = 200
+# Per-fish arrays (K, ...) that adding and removing fish resize (see add_fish, remove_fish).
+PER_FISH = (
+    "body_length", "scale", "lower", "upper", "segment", "flip", "_y_scale", "frame", "origin",
+    "heading", "cos", "sin", "next_origin", "next_heading", "_row", "_end_row", "_keys",
+    "_draws",
+)
 
 
 class Scheduler:
@@ -65,7 +80,7 @@ class Scheduler:
     n_fish : K.
     tank : the tank G must stay inside.
     body_length : fish body length(s) in metres, scalar or (K,); default the library's.
-    seed : seed of the random walk (``np.random.default_rng(seed)``).
+    seed : seeds every fish's random stream (walk and start state).
     start : optional G of the first frame, (3,) for all fish or (K, 3), metres; default seeded
         positions inside the tank.
     wall_margin_bl : distance G keeps from the glass, in body lengths.
@@ -95,24 +110,23 @@ class Scheduler:
         self.database: SegmentDatabase = build_database(self.graph)
         self.successors = move_table(self.database)
         self.tank = tank
-        self.rng = np.random.default_rng(seed)
+        self.seed = int(seed)
+        self.wall_margin_bl = float(wall_margin_bl)
         k = int(n_fish)
         db = self.database
+        self.default_length = float(db.body_length_m if body_length is None
+                                    or np.ndim(body_length) else body_length)
         length = db.body_length_m if body_length is None else body_length
         self.body_length = np.broadcast_to(np.asarray(length, dtype=np.float64), (k,)).copy()
         self.scale = self.body_length / db.body_length_m
-        margin = (wall_margin_bl * self.body_length)[:, None]
-        self.lower = tank.lower + margin  # (K, 3) the box G must stay in
-        self.upper = tank.upper - margin
-        if np.any(self.lower >= self.upper):
-            raise AquariumError(
-                f"tank {tank.width}x{tank.height}x{tank.depth} m is too small for fish of body "
-                f"length {self.body_length.max():g} m"
-            )
-        # Orbits must fit the tank's inner box for the largest fish.
-        room = (self.upper - self.lower) / self.scale[:, None]
+        self.lower, self.upper = self._box(self.body_length)
+        # Orbits must fit the tank's inner box for the largest fish; fish added later may not be
+        # larger (their recovery paths would not be proven).
+        self.max_length = float(self.body_length.max(initial=self.default_length))
+        lower, upper = self._box(np.array([self.max_length]))
+        room = (upper - lower)[0] * db.body_length_m / self.max_length
         self.orbits = find_orbits(
-            db, max_radius=float(room[:, [0, 2]].min() / 2), max_height=float(room[:, 1].min())
+            db, max_radius=float(room[[0, 2]].min() / 2), max_height=float(room[1])
         )
         if not len(self.orbits.first):
             raise AquariumError(
@@ -122,6 +136,7 @@ class Scheduler:
             )
         self.paths = build_paths(db, self.orbits)
         self.bounds = sector_bounds(db, self.paths)
+        self.rule = TankRule(db, self.successors, self.bounds)
         self.frame_index = 0
         # Selections where no option passed the table test and a recovery path was taken.
         self.recoveries = 0
@@ -141,15 +156,41 @@ class Scheduler:
         # Packed pose row of each fish's current frame, and the row just past its segment.
         self._row = np.zeros(k, dtype=np.int64)
         self._end_row = np.zeros(k, dtype=np.int64)
+        # Each fish's random stream (key) and how many numbers it has drawn.
+        self._next_uid = k
+        self._keys = fish_random.stream_keys(self.seed, np.arange(k))
+        self._draws = np.zeros(k, dtype=np.uint64)
+        self._make_buffers()
+        self.queues = ControlQueues(k)
+        self.steering = Steering(self.rule, ARRIVE_RADIUS_M, "lookahead")
+        self._place_start(np.arange(k), start)
+        self._update_pose()
+
+    def _box(self, body_length: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The boxes (n, 3), (n, 3) G of fish of ``body_length`` (n,) m must stay in."""
+        tank = self.tank
+        margin = (self.wall_margin_bl * body_length)[:, None]
+        lower, upper = tank.lower + margin, tank.upper - margin
+        if np.any(lower >= upper):
+            raise AquariumError(
+                f"tank {tank.width}x{tank.height}x{tank.depth} m is too small for fish of body "
+                f"length {body_length.max():g} m"
+            )
+        return lower, upper
+
+    def _make_buffers(self) -> None:
+        k = self.n_fish
         # Two pose buffers used in turn, so the previous frame's array stays valid for one
         # more advance; scratch rows for the placement.
         self._pose_buffers = (np.zeros((k, 9)), np.zeros((k, 9)))
-        self._poses = self._pose_buffers[0]
+        self._poses = self._pose_buffers[self.frame_index % 2]
         self._scratch = np.empty((3, k))
-        self.steering = None
-        self.target = np.full(k, -1, dtype=np.int64)
-        self._place_start(start)
-        self._update_pose()
+
+    def _uniform(self, fish: np.ndarray, n: int) -> np.ndarray:
+        """(len(fish), n) uniform draws in [0, 1) from each fish's own stream."""
+        u = fish_random.uniform(self._keys[fish], self._draws[fish], n)
+        self._draws[fish] += np.uint64(n)
+        return u
 
     # ---------------------------------------------------------------------------------------
     # public state
@@ -176,22 +217,123 @@ class Scheduler:
         """(K,) labels of the segments the fish are in."""
         return self.database.labels[self.segment]
 
-    def set_control_points(
-        self, points: np.ndarray, arrive_radius: float = 0.05, planner: str = "lookahead"
-    ) -> None:
-        """Make every fish seek ``points`` (m, 3) in order (paper 5.1); see ``target``."""
-        from aquarium.motion.steering import Steering  # steering builds on this module
+    @property
+    def targets(self) -> np.ndarray:
+        """(K, 3) the control point each fish heads for (m), NaN rows for free fish (a copy)."""
+        return self.queues.targets.copy()
 
+    @property
+    def target(self) -> np.ndarray:
+        """(K,) int64: the index of each fish's current target among all the points it has been
+        given (the count it has reached), -1 for free fish. With ``set_control_points`` every
+        fish is given the same points, so this indexes them."""
+        return np.where(self.queues.seeking, self.queues.visited, -1)
+
+    def set_control_points(
+        self, points: np.ndarray, arrive_radius: float = ARRIVE_RADIUS_M,
+        planner: str = "lookahead",
+    ) -> None:
+        """Make every fish seek ``points`` (m, 3) in order (paper 5.1), replacing their queues."""
         points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-        outside = ~self.tank.contains(points)
-        if outside.any():
-            i = int(np.flatnonzero(outside)[0])
-            raise AquariumError(
-                f"control point {i} ({', '.join(f'{v:g}' for v in points[i])}) is outside the tank"
-            )
-        self.steering = Steering(self, points, arrive_radius, planner)
-        self.target[:] = 0 if len(points) else -1
+        for i, point in enumerate(points):
+            self._check_point(np.arange(self.n_fish), point, f"control point {i}")
+        self.steering = Steering(self.rule, arrive_radius, planner)
+        self.queues.arrive_radius = float(arrive_radius)
+        for fish in range(self.n_fish):
+            self.queues.clear(fish)
+            for point in points:
+                self.queues.push(fish, point, self.frame_index)
         self._check_arrivals()
+
+    def queue_point(self, fish: int, point: np.ndarray) -> None:
+        """Append ``point`` (3,) m to the queue of ``fish``; AquariumError (one line) when it lies
+        outside that fish's swimmable space ``[lower[fish], upper[fish]]`` (never moved)."""
+        fish = self._fish_index(fish)
+        point = np.asarray(point, dtype=np.float64).reshape(3)
+        self._check_point(np.array([fish]), point, "control point")
+        self.queues.push(fish, point, self.frame_index)
+        self._check_arrivals()
+
+    def remove_last_point(self, fish: int) -> None:
+        """Drop the last point queued for ``fish`` (nothing when its queue is empty)."""
+        self.queues.pop_last(self._fish_index(fish), self.frame_index)
+
+    def clear_points(self, fish: int) -> None:
+        """Empty the queue of ``fish``: it swims freely from its next segment on."""
+        self.queues.clear(self._fish_index(fish))
+
+    def queued_points(self, fish: int) -> np.ndarray:
+        """(m, 3) float64 the pending points of ``fish`` (m), the current target first."""
+        return self.queues.points(self._fish_index(fish))
+
+    def _fish_index(self, fish: int) -> int:
+        if not 0 <= int(fish) < self.n_fish:
+            raise AquariumError(f"fish {fish}: no such fish (there are {self.n_fish})")
+        return int(fish)
+
+    def _check_point(self, fish: np.ndarray, point: np.ndarray, name: str) -> None:
+        inside = np.all((point >= self.lower[fish]) & (point <= self.upper[fish]), axis=1)
+        if not np.all(np.isfinite(point)) or not inside.all():
+            f = int(fish[np.argmin(inside)])
+            lo, hi = self.lower[f], self.upper[f]
+            box = ", ".join(f"{a:.3g}..{b:.3g}" for a, b in zip(lo, hi, strict=True))
+            raise AquariumError(
+                f"{name} ({', '.join(f'{v:g}' for v in point)}) is outside the swimmable space "
+                f"of fish {f} (x, y, z in {box} m: the tank minus the wall margin)"
+            )
+
+    # ---------------------------------------------------------------------------------------
+    # adding and removing fish
+
+    def add_fish(self, count: int, body_length: float | None = None) -> np.ndarray:
+        """Append ``count`` fish with seeded start states (as at construction); returns their
+        indices (count,). Every other fish's state is untouched."""
+        count = int(count)
+        if count < 0:
+            raise AquariumError(f"cannot add {count} fish")
+        length = self.default_length if body_length is None else float(body_length)
+        if not 0 < length <= self.max_length * (1 + 1e-12):
+            raise AquariumError(
+                f"fish of body length {length:g} m: this scheduler keeps fish of up to "
+                f"{self.max_length:g} m inside the tank (its recovery orbits are built for them)"
+            )
+        k = self.n_fish
+        new = np.arange(k, k + count)
+        lengths = np.full(count, length)
+        lower, upper = self._box(lengths)
+        uid = np.arange(self._next_uid, self._next_uid + count)
+        self._next_uid += count
+        grown = {
+            "body_length": lengths, "scale": lengths / self.database.body_length_m,
+            "lower": lower, "upper": upper, "flip": np.ones(count), "cos": np.ones(count),
+            "_keys": fish_random.stream_keys(self.seed, uid),
+        }
+        for name in PER_FISH:
+            old = getattr(self, name)
+            extra = grown.get(name)
+            if extra is None:
+                extra = np.zeros((count, *old.shape[1:]), dtype=old.dtype)
+            setattr(self, name, np.concatenate([old, extra]))
+        self.queues.append(count, self.frame_index)
+        self._make_buffers()
+        self._place_start(new, None)
+        self._update_pose()
+        return new
+
+    def remove_fish(self, indices: np.ndarray) -> None:
+        """Remove the fish ``indices``; the others keep their relative order (compacted) and
+        go on exactly as they would have."""
+        indices = np.atleast_1d(np.asarray(indices, dtype=np.int64))
+        if np.any((indices < 0) | (indices >= self.n_fish)):
+            raise AquariumError(f"remove_fish: no fish {indices.tolist()} among {self.n_fish}")
+        keep = np.ones(self.n_fish, dtype=bool)
+        keep[indices] = False
+        for name in PER_FISH:
+            setattr(self, name, getattr(self, name)[keep])
+        self.queues.keep(keep)
+        previous = self._poses[keep]
+        self._make_buffers()
+        self._poses[:] = previous
 
     # ---------------------------------------------------------------------------------------
     # stepping
@@ -219,21 +361,6 @@ class Scheduler:
     def moves(self) -> np.ndarray:
         """(K,) the moves the fish are in: ``2 * segment + mirrored``."""
         return 2 * self.segment + (self.flip < 0)
-
-    def allowed(
-        self, fish: np.ndarray, start: np.ndarray, heading: np.ndarray, move: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The tank rule for (n,) moves of ``fish`` from explicit start states (G (n, 3) m,
-        heading (n,) rad): the move is safe and ends in a recoverable state (see
-        :mod:`aquarium.motion.scheduler_tank`).
-
-        Returns ok (n,) bool, end G (n, 3) and end heading (n,).
-        """
-        scale = self.scale[fish]
-        room = box_room(self.lower[fish], self.upper[fish], start)
-        ok = move_allowed(self.bounds, room, scale, heading_sector(heading), move)
-        end, end_heading = end_state(self.database, start, heading, move, scale)
-        return ok, end, end_heading
 
     # ---------------------------------------------------------------------------------------
     # internals
@@ -274,8 +401,7 @@ class Scheduler:
         self._poses = poses
 
     def _check_arrivals(self) -> None:
-        if self.steering is not None:
-            self.steering.check_arrivals(self._poses[:, POSITION])
+        self.queues.arrive(self._poses[:, POSITION], self.frame_index)
 
     def _enter(self, fish: np.ndarray, move: np.ndarray, first_frame: int) -> None:
         """Start moves ``move`` (n,) for ``fish`` (n,) at their placement (origin, heading,
@@ -298,12 +424,33 @@ class Scheduler:
     def _choose(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
         """Next move (n,) for ``fish`` (n,) at a segment end in ``speed_bin`` (n,)."""
         chosen = np.full(len(fish), -1, dtype=np.int64)
-        steered = self.target[fish] >= 0
+        steered = self.queues.seeking[fish]
         if steered.any():
-            chosen[steered] = self.steering.choose(fish[steered], speed_bin[steered])
+            chosen[steered] = self._choose_steered(fish[steered], speed_bin[steered])
         free = np.flatnonzero(~steered)
         if len(free):
             chosen[free] = self._choose_random(fish[free], speed_bin[free])
+        return chosen
+
+    def plan_request(self, fish: np.ndarray, state: np.ndarray) -> PlanRequest:
+        """The planner's view of seeking ``fish`` (n,) at their segment ends in ``state``."""
+        q = self.queues
+        return PlanRequest(
+            start=self.origin[fish], heading=self.heading[fish], state=state,
+            target=q.targets[fish], scale=self.scale[fish], lower=self.lower[fish],
+            upper=self.upper[fish], stalled=self.frame_index - q.since[fish] > STALL_FRAMES,
+        )
+
+    def _choose_steered(self, fish: np.ndarray, state: np.ndarray) -> np.ndarray:
+        """The planner's best candidate (n,) for seeking ``fish`` (n,); fish with no allowed
+        candidate take a recovery move."""
+        plan = self.steering.plan(self.plan_request(fish, state))
+        n = len(fish)
+        best = plan.score.argmin(axis=1)
+        chosen = plan.moves[np.arange(n), best]
+        stuck = np.flatnonzero(~np.isfinite(plan.score[np.arange(n), best]))
+        if len(stuck):
+            chosen[stuck] = self._fallback(fish[stuck], state[stuck], plan.moves[stuck])
         return chosen
 
     def _candidates_allowed(self, fish: np.ndarray, candidates: np.ndarray) -> np.ndarray:
@@ -328,8 +475,8 @@ class Scheduler:
         first_member = db.state_start[state][:, None]
         counts = db.state_start[state + 1][:, None] - first_member
         # floor(u count) with u uniform in [0, 1) is uniform over 0..count-1 (and < count
-        # in floating point); it is several times cheaper than rng.integers with array bounds.
-        draw = (self.rng.random((n, REJECTION_DRAWS)) * counts).astype(np.int64)
+        # in floating point).
+        draw = (self._uniform(fish, REJECTION_DRAWS) * counts).astype(np.int64)
         moves = db.state_moves[first_member + draw]  # (n, REJECTION_DRAWS)
         ok = self._candidates_allowed(fish, moves)
         chosen = moves[np.arange(n), ok.argmax(axis=1)]
@@ -361,7 +508,7 @@ class Scheduler:
         big = np.flatnonzero(~small)
         if len(big):
             f, b = fish[big], speed_bin[big]
-            draw = (self.rng.random((len(big), SEARCH_MOVES)) * n_moves[big, None]).astype(np.int64)
+            draw = (self._uniform(f, SEARCH_MOVES) * n_moves[big, None]).astype(np.int64)
             moves = self.successors[b[:, None], draw]
             ok = self._candidates_allowed(f, moves)
             pick = moves[np.arange(len(big)), ok.argmax(axis=1)]
@@ -371,17 +518,11 @@ class Scheduler:
             chosen[big] = pick
         return chosen
 
-    def options(self, fish: np.ndarray, speed_bin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """All moves (n, W) of fish at a segment end (padded -1) and the tank rule."""
-        options = self.successors[speed_bin]
-        ok = self._candidates_allowed(fish, np.where(options >= 0, options, 0))
-        return options, ok & (options >= 0)
-
     def pick_allowed(
         self, fish: np.ndarray, speed_bin: np.ndarray, options: np.ndarray, ok: np.ndarray
     ) -> np.ndarray:
         """A uniform random allowed option per row; rows with none fall back (see below)."""
-        keys = np.where(ok, self.rng.random(ok.shape), -1.0)
+        keys = np.where(ok, self._uniform(fish, ok.shape[1]), -1.0)
         chosen = options[np.arange(len(options)), keys.argmax(axis=1)]
         stuck = np.flatnonzero(~ok.any(axis=1))
         if len(stuck):
@@ -428,13 +569,14 @@ class Scheduler:
         clearance = np.where(options.reshape(-1) >= 0, clearance, -np.inf).reshape(n, width)
         return options[np.arange(n), clearance.argmax(axis=1)]
 
-    def _place_start(self, start: np.ndarray | None) -> None:
-        """Seeded start states (G, heading, speed bin) from which an allowed segment exists."""
-        k = self.n_fish
+    def _place_start(self, fish: np.ndarray, start: np.ndarray | None) -> None:
+        """Seeded start states (G, heading, joint state) of ``fish`` (n,), from which an allowed
+        segment exists; each fish draws them from its own stream."""
+        k = len(fish)
         fixed = start is not None
         if fixed:
             start = np.broadcast_to(np.asarray(start, dtype=np.float64), (k, 3)).copy()
-            inside = np.all((start >= self.lower) & (start <= self.upper), axis=1)
+            inside = np.all((start >= self.lower[fish]) & (start <= self.upper[fish]), axis=1)
             if not inside.all():
                 i = int(np.flatnonzero(~inside)[0])
                 raise AquariumError(
@@ -444,27 +586,28 @@ class Scheduler:
         has_start = np.flatnonzero(np.diff(self.database.state_start) > 0)
         pending = np.arange(k)
         for _ in range(START_TRIES):
-            n = len(pending)
+            f = fish[pending]
+            u = self._uniform(f, 5)
             if fixed:
-                self.origin[pending] = start[pending]
+                self.origin[f] = start[pending]
             else:
-                self.origin[pending] = self.rng.uniform(self.lower[pending], self.upper[pending])
-            self.heading[pending] = self.rng.uniform(-np.pi, np.pi, n)
-            self.cos[pending] = np.cos(self.heading[pending])
-            self.sin[pending] = np.sin(self.heading[pending])
-            speed_bin = has_start[self.rng.integers(0, len(has_start), n)]
+                self.origin[f] = self.lower[f] + u[:, :3] * (self.upper[f] - self.lower[f])
+            self.heading[f] = np.pi * (2 * u[:, 3] - 1)
+            self.cos[f] = np.cos(self.heading[f])
+            self.sin[f] = np.sin(self.heading[f])
+            state = has_start[(u[:, 4] * len(has_start)).astype(np.int64)]
             # A recoverable start always has a choice (an allowed one or a recovery path).
             found = recovery_move(
-                self.paths, self.lower[pending], self.upper[pending], self.origin[pending],
-                self.heading[pending], speed_bin, self.scale[pending],
+                self.paths, self.lower[f], self.upper[f], self.origin[f],
+                self.heading[f], state, self.scale[f],
             ) >= 0
             if found.any():
-                pick = self._choose_random(pending[found], speed_bin[found])
-                self._enter(pending[found], pick, first_frame=0)
+                pick = self._choose_random(f[found], state[found])
+                self._enter(f[found], pick, first_frame=0)
             pending = pending[~found]
             if not len(pending):
                 return
         raise AquariumError(
             "no segment of the library fits inside the tank from the start position "
-            f"(fish {int(pending[0])}); use a larger tank, smaller fish or another start"
+            f"(fish {int(fish[pending[0]])}); use a larger tank, smaller fish or another start"
         )

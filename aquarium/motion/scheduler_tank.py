@@ -247,3 +247,49 @@ def move_allowed(
 
 
 _WORDS = {1: np.uint8, 2: np.uint16, 4: np.uint32, 8: np.uint64}
+
+
+@dataclass(frozen=True)
+class TankRule:
+    """The tank rule as a planner sees it: the moves of each joint state and the table test.
+
+    Attributes
+    ----------
+    database : the packed core segments.
+    successors : (S, W) int64, the moves starting in each joint state, padded with -1
+        (:func:`move_table`).
+    bounds : the per-sector table (:func:`sector_bounds`).
+    """
+
+    database: SegmentDatabase
+    successors: np.ndarray
+    bounds: SectorBounds
+
+    def allowed(
+        self,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        scale: np.ndarray,
+        start: np.ndarray,
+        heading: np.ndarray,
+        move: np.ndarray,
+    ) -> np.ndarray:
+        """(n,) or (n, W) bool: moves ``move`` from start states (G ``start`` (n, 3) m, heading
+        (n,) rad) of fish with boxes ``lower``/``upper`` (n, 3) and scales (n,) pass the rule;
+        padding (-1) never does."""
+        room = box_room(lower, upper, start)
+        ok = move_allowed(self.bounds, room, scale, heading_sector(heading), np.maximum(move, 0))
+        return ok & (move >= 0)
+
+    def options(
+        self,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        scale: np.ndarray,
+        start: np.ndarray,
+        heading: np.ndarray,
+        state: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """All moves (n, W) of joint states ``state`` (n,) (padded -1) and the rule (n, W)."""
+        options = self.successors[state]
+        return options, self.allowed(lower, upper, scale, start, heading, options)

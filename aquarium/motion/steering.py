@@ -1,9 +1,10 @@
-"""Steering fish through control points C_0..C_m (paper 5.1).
+"""Steering fish towards control points (paper 5.1): the planners.
 
-Each fish seeks its current target; when G comes within ``arrive_radius`` of it at ANY frame the
-target moves to the next point, and to -1 once all are reached. At a segment end a seeking fish
-chooses among the moves (successors, as captured or mirrored vertically) the tank rule allows
-(never an unsafe one):
+The scheduler keeps each fish's queue (:mod:`aquarium.motion.control_points`). At a segment end
+it hands the planner a :class:`PlanRequest` (the start states, targets and boxes of the seeking
+fish, plain arrays) and gets back a :class:`Plan`: candidate first moves with scores, every one
+allowed by the tank rule. The scheduler takes the best-scored candidate that keeps clear of the
+other fish (:mod:`aquarium.motion.avoidance`). The planners read nothing else of the scheduler.
 
 - ``greedy``: the segment that brings G closest to the target anywhere along it (the paper's
   "closest position"; measuring the whole segment, not only its end, keeps a fish from
@@ -25,10 +26,12 @@ chooses among the moves (successors, as captured or mirrored vertically) the tan
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from aquarium.motion.scheduler_database import move_flip, move_segment
-from aquarium.motion.scheduler_tank import rotate_y
+from aquarium.motion.scheduler_tank import TankRule, end_state, rotate_y
 from aquarium.pose import POSITION, RY, wrap_angle
 
 PLANNERS = ("lookahead", "greedy")
@@ -43,24 +46,60 @@ ESTIMATE_WEIGHT = 1.25
 STALL_FRAMES = 900
 
 
-class Steering:
-    """Control points for the fish of one scheduler (created by ``set_control_points``).
+@dataclass(frozen=True)
+class PlanRequest:
+    """What a planner may read about n seeking fish at their segment ends.
 
     Attributes
     ----------
-    points : (m, 3) float64, control points (m). arrive_radius : m. planner : one of PLANNERS.
+    start : (n, 3) float64, G where the next move starts (m). heading : (n,) float64, rad.
+    state : (n,) int64, the joint state the fish is in (speed bin and pitch class).
+    target : (n, 3) float64, the control point each fish seeks (m).
+    scale : (n,) float64, body length over the library's.
+    lower, upper : (n, 3) float64, the box G must stay in (the tank minus the wall margin).
+    stalled : (n,) bool, the fish has sought this target for more than ``STALL_FRAMES``.
+    """
+
+    start: np.ndarray
+    heading: np.ndarray
+    state: np.ndarray
+    target: np.ndarray
+    scale: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    stalled: np.ndarray
+
+    def rows(self, index: np.ndarray) -> PlanRequest:
+        """The request restricted to ``index`` (its rows)."""
+        return PlanRequest(**{k: getattr(self, k)[index] for k in self.__dataclass_fields__})
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A planner's answer: candidate first moves (n, W) int64 (-1 padding) and their scores
+    (n, W) float64, lower is better, ``inf`` for padding and for moves the tank rule refuses."""
+
+    moves: np.ndarray
+    score: np.ndarray
+
+
+class Steering:
+    """The planners over one segment database.
+
+    Attributes
+    ----------
+    rule : the tank rule. arrive_radius : m. planner : one of PLANNERS.
     track : (C, L, 3) local G of every core segment frame, padded with the last frame.
     track_ry : (C, L) local heading per frame; valid : (C, L) bool, real frames.
     """
 
-    def __init__(self, scheduler, points: np.ndarray, arrive_radius: float, planner: str):
+    def __init__(self, rule: TankRule, arrive_radius: float, planner: str):
         if planner not in PLANNERS:
             raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
-        self.scheduler = scheduler
-        self.points = points
+        self.rule = rule
         self.arrive_radius = float(arrive_radius)
         self.planner = planner
-        db = scheduler.database
+        db = rule.database
         width = int(db.length.max())
         frame = np.minimum(np.arange(width)[None, :], db.length[:, None] - 1)  # (C, L)
         rows = db.offset[:, None] + frame
@@ -74,29 +113,31 @@ class Steering:
         # Climbing is much slower than swimming ahead: the best height change per frame.
         self.climb_rate = float(np.max(np.abs(db.end_position[:, 1]) / (db.length - 1)))
         self.climb_rate = max(self.climb_rate, 1e-3 * self.step)
-        self.since = np.full(scheduler.n_fish, scheduler.frame_index)  # frame the target was set
 
-    def check_arrivals(self, positions: np.ndarray) -> None:
-        """Advance the target of every fish whose G (K, 3) lies within the radius of it."""
-        sched = self.scheduler
-        seeking = np.flatnonzero(sched.target >= 0)
-        if not len(seeking):
-            return
-        d = np.linalg.norm(positions[seeking] - self.points[sched.target[seeking]], axis=1)
-        arrived = seeking[d <= self.arrive_radius]
-        nxt = sched.target[arrived] + 1
-        self.since[arrived] = sched.frame_index
-        sched.target[arrived] = np.where(nxt < len(self.points), nxt, -1)
+    def plan(self, request: PlanRequest) -> Plan:
+        """Candidate first moves and scores for the fish of ``request``."""
+        if self.planner == "greedy":
+            return self._greedy(request)
+        stalled = request.stalled
+        if not stalled.any():
+            return self._lookahead(request)
+        width = self.rule.successors.shape[1]
+        moves = np.full((len(stalled), width), -1, dtype=np.int64)
+        score = np.full((len(stalled), width), np.inf)
+        for rows, planner in ((np.flatnonzero(stalled), self._greedy),
+                              (np.flatnonzero(~stalled), self._lookahead)):
+            if len(rows):
+                part = planner(request.rows(rows))
+                moves[rows], score[rows] = part.moves, part.score
+        return Plan(moves, score)
 
     # -------------------------------------------------------------------------------------
 
-    def _evaluate(self, fish, start, heading, move, elapsed):
-        """Distances, times and arrivals along moves (n,) placed at start states (n, 3), (n,):
-        d (n, L) to the target, frame times t (n, L), valid (n, L), arrived (n,), first
-        arrival frame (n,) (-1 if none), heading per frame (n, L), to_target (n, L, 3)."""
-        sched = self.scheduler
-        scale = sched.scale[fish]
-        target = self.points[sched.target[fish]]
+    def _evaluate(self, target, scale, start, heading, move, elapsed):
+        """Distances, times and arrivals along moves (n,) placed at start states (n, 3), (n,)
+        of fish with targets (n, 3) and scales (n,): d (n, L) to the target, frame times t
+        (n, L), valid (n, L), arrived (n,), first arrival frame (n,) (-1 if none), heading per
+        frame (n, L), to_target (n, L, 3)."""
         segment = move_segment(move)
         local = self.track[segment]
         local[..., 1] *= move_flip(move)[:, None]  # fancy indexing made a copy
@@ -111,64 +152,64 @@ class Steering:
         first = np.where(arrived, inside.argmax(axis=1), -1)
         return d, t, valid, arrived, first, heading[:, None] + self.track_ry[segment], to_target
 
-    def _greedy(self, fish, speed_bin):
-        sched = self.scheduler
-        options, ok = sched.options(fish, speed_bin)
+    def _greedy(self, req: PlanRequest) -> Plan:
+        rule = self.rule
+        options, ok = rule.options(req.lower, req.upper, req.scale, req.start, req.heading,
+                                   req.state)
         n, width = options.shape
         rows = np.repeat(np.arange(n), width)
-        f = fish[rows]
         move = np.where(options >= 0, options, 0).reshape(-1)
         d, t, valid, arrived, first, _, _ = self._evaluate(
-            f, sched.origin[f], sched.heading[f], move, np.zeros(len(f))
+            req.target[rows], req.scale[rows], req.start[rows], req.heading[rows], move,
+            np.zeros(len(rows)),
         )
         closest = np.where(valid, d, np.inf).min(axis=1)
         # Arriving beats not arriving, and earlier arrival beats later.
         score = np.where(arrived, -1e9 + first, closest).reshape(n, width)
-        score = np.where(ok, score, np.inf)
-        best = options[np.arange(n), score.argmin(axis=1)]
-        stuck = ~ok.any(axis=1)
-        if stuck.any():
-            best[stuck] = sched.pick_allowed(fish[stuck], speed_bin[stuck], options[stuck],
-                                             ok[stuck])
-        return best
+        return Plan(options, np.where(ok, score, np.inf))
 
-    def _lookahead(self, fish, speed_bin):
-        sched = self.scheduler
-        db = sched.database
-        scale_step = self.step * sched.scale
-        n = len(fish)
-        # Beam entries: owner (row into fish), first move, state, elapsed frames, best score.
+    def _lookahead(self, req: PlanRequest) -> Plan:
+        rule = self.rule
+        db = rule.database
+        scale_step = self.step * req.scale
+        options, ok = rule.options(req.lower, req.upper, req.scale, req.start, req.heading,
+                                   req.state)
+        n, width = options.shape
+        best = np.full((n, width), np.inf)  # best chain score per (fish, first move column)
+        # Beam entries: owner (row into the request), first move column, state, elapsed frames.
         owner = np.arange(n)
-        first_seg = np.full(n, -1, dtype=np.int64)
-        start, heading = sched.origin[fish].copy(), sched.heading[fish].copy()
-        bins, elapsed = speed_bin.copy(), np.zeros(n)
-        best_score = np.full(n, np.inf)
-        best_first = np.full(n, -1, dtype=np.int64)
+        first_col = np.zeros(n, dtype=np.int64)
+        start, heading = req.start.copy(), req.heading.copy()
+        states, elapsed = req.state.copy(), np.zeros(n)
         for level in range(LOOKAHEAD_DEPTH):
-            options = sched.successors[bins]
-            width = options.shape[1]
-            rows = np.repeat(np.arange(len(owner)), width)
-            seg = options.reshape(-1)  # moves
+            level_options = options if level == 0 else rule.successors[states]
+            w = level_options.shape[1]
+            rows = np.repeat(np.arange(len(owner)), w)
+            seg = level_options.reshape(-1)  # moves
+            cols = np.tile(np.arange(w), len(owner))
             keep = seg >= 0
-            rows, seg = rows[keep], seg[keep]
-            f = fish[owner[rows]]
-            ok, end, end_heading = sched.allowed(f, start[rows], heading[rows], seg)
-            rows, seg, f, end, end_heading = rows[ok], seg[ok], f[ok], end[ok], end_heading[ok]
+            rows, seg, cols = rows[keep], seg[keep], cols[keep]
+            f = owner[rows]
+            allowed = rule.allowed(req.lower[f], req.upper[f], req.scale[f], start[rows],
+                                   heading[rows], seg)
+            rows, seg, cols, f = rows[allowed], seg[allowed], cols[allowed], f[allowed]
             if not len(rows):
                 break
+            end, end_heading = end_state(db, start[rows], heading[rows], seg, req.scale[f])
             d, t, valid, arrived, first, ry, to_target = self._evaluate(
-                f, start[rows], heading[rows], seg, elapsed[rows]
+                req.target[f], req.scale[f], start[rows], heading[rows], seg, elapsed[rows]
             )
             bearing = np.abs(wrap_angle(np.arctan2(-to_target[..., 2], to_target[..., 0]) - ry))
             # Estimated arrival from the chain's end (padding repeats the last frame).
             end_t = elapsed[rows] + db.length[move_segment(seg)] - 1
             ahead = np.hypot(to_target[:, -1, 0], to_target[:, -1, 2]) / scale_step[f]
-            climb = np.abs(to_target[:, -1, 1]) / (self.climb_rate * sched.scale[f])
+            climb = np.abs(to_target[:, -1, 1]) / (self.climb_rate * req.scale[f])
             rest = np.maximum(ahead + bearing[:, -1] / self.turn_rate, climb)
             eta = end_t + ESTIMATE_WEIGHT * rest
             t_arrive = elapsed[rows] + first
             score = np.where(arrived, t_arrive, eta)
-            chain_first = np.where(level == 0, seg, first_seg[rows])
+            chain_first = cols if level == 0 else first_col[rows]
+            np.minimum.at(best, (f, chain_first), score)
             # A segment's two moves (captured, mirrored) keep only the better one, so that near
             # twins (a segment that barely climbs) do not crowd the beam.
             twin = rows * db.n_segments + move_segment(seg)
@@ -177,42 +218,17 @@ class Steering:
             rows, seg, end, end_heading = rows[keep], seg[keep], end[keep], end_heading[keep]
             arrived, score, chain_first = arrived[keep], score[keep], chain_first[keep]
             own = owner[rows]
-            # Best finished or estimated chain per fish so far.
-            order = np.lexsort((score, own))
-            own_sorted = own[order]
-            head = np.r_[True, own_sorted[1:] != own_sorted[:-1]]
-            top = order[head]
-            better = score[top] < best_score[own[top]]
-            best_score[own[top[better]]] = score[top[better]]
-            best_first[own[top[better]]] = chain_first[top[better]]
             # Expand the best not-yet-arrived chains of each fish.
-            open_ = np.flatnonzero(~arrived[order])
-            order = order[open_]
+            order = np.lexsort((score, own))
+            order = order[~arrived[order]]
             own_sorted = own[order]
             rank = np.arange(len(order)) - np.searchsorted(own_sorted, own_sorted)
             order = order[rank < LOOKAHEAD_BEAM]
-            owner = own[order]
-            first_seg = chain_first[order]
-            start, heading = end[order], end_heading[order]
-            bins = db.move_end_state(seg[order])
-            elapsed = elapsed[rows[order]] + db.length[move_segment(seg[order])] - 1
             if not len(order):
                 break
-        missing = best_first < 0
-        if missing.any():
-            options, ok = sched.options(fish[missing], speed_bin[missing])
-            best_first[missing] = sched.pick_allowed(fish[missing], speed_bin[missing], options,
-                                                     ok)
-        return best_first
-
-    def choose(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
-        """Next move (n,) for seeking ``fish`` (n,) at a segment end in ``speed_bin``."""
-        if self.planner == "greedy":
-            return self._greedy(fish, speed_bin)
-        chosen = np.empty(len(fish), dtype=np.int64)
-        stalled = self.scheduler.frame_index - self.since[fish] > STALL_FRAMES
-        if stalled.any():
-            chosen[stalled] = self._greedy(fish[stalled], speed_bin[stalled])
-        if not stalled.all():
-            chosen[~stalled] = self._lookahead(fish[~stalled], speed_bin[~stalled])
-        return chosen
+            owner = own[order]
+            first_col = chain_first[order]
+            start, heading = end[order], end_heading[order]
+            states = db.move_end_state(seg[order])
+            elapsed = elapsed[rows[order]] + db.length[move_segment(seg[order])] - 1
+        return Plan(options, np.where(ok, best, np.inf))
