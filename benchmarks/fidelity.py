@@ -33,7 +33,7 @@ WALK_FISH, WALK_FRAMES = 8, 3600
 OVERLAP_SECONDS, OVERLAP_LENGTH = 60, 0.2
 DEPTH_TRIALS, DEPTH_RISE, DEPTH_OFFSET, DEPTH_LIMIT = 24, 0.2, 0.2, 3000
 OTHER_SEED = 7
-SOLO = {}
+SOLO = {"avoidance": False}
 
 
 def _walk(scheduler: Scheduler, frames: int) -> np.ndarray:

@@ -21,28 +21,45 @@ def _poses(s: Scheduler, frames: int) -> np.ndarray:
 
 
 def test_adding_fish_leaves_the_others_as_they_would_have_been():
-    grown = Scheduler(GRAPH, 4, seed=3)
+    # Without avoidance a fish never looks at the others, so it goes on exactly as it would
+    # have; with avoidance see the next test.
+    grown = Scheduler(GRAPH, 4, seed=3, avoidance=False)
     before = _poses(grown, 100)
     new = grown.add_fish(2)
     np.testing.assert_array_equal(new, [4, 5])
     after = _poses(grown, 200)
-    alone = _poses(Scheduler(GRAPH, 4, seed=3), 300)
+    alone = _poses(Scheduler(GRAPH, 4, seed=3, avoidance=False), 300)
     np.testing.assert_array_equal(before, alone[:100])
     np.testing.assert_array_equal(after[:, :4], alone[100:])
     # The added fish start as fish 4 and 5 of a six-fish scheduler started at the same seed:
     # each fish's randomness is its own.
-    six = Scheduler(GRAPH, 6, seed=3)
+    six = Scheduler(GRAPH, 6, seed=3, avoidance=False)
     np.testing.assert_array_equal(grown.poses.shape, (6, 9))
     np.testing.assert_array_equal(after[:, 4:], _poses(six, 200)[:, 4:])
 
 
+def test_with_avoidance_added_fish_leave_the_planned_frames_alone():
+    # The others' placed segments are kept: until each one's segment ends it moves exactly as
+    # without the newcomers (after that it may choose differently, to keep clear of them).
+    grown = Scheduler(GRAPH, 5, seed=4)
+    alone = Scheduler(GRAPH, 5, seed=4)
+    for _ in range(90):
+        grown.advance()
+        alone.advance()
+    remaining = grown._end_row - grown._row
+    grown.add_fish(3)
+    a, b = _poses(grown, int(remaining.max())), _poses(alone, int(remaining.max()))
+    for fish, frames in enumerate(remaining):
+        np.testing.assert_array_equal(a[: frames - 1, fish], b[: frames - 1, fish])
+
+
 def test_removing_fish_compacts_and_the_rest_go_on_unchanged():
-    s = Scheduler(GRAPH, 6, seed=8)
+    s = Scheduler(GRAPH, 6, seed=8, avoidance=False)
     _poses(s, 120)
     s.remove_fish(np.array([1, 4]))
     assert s.n_fish == 4
     after = _poses(s, 200)
-    full = _poses(Scheduler(GRAPH, 6, seed=8), 320)
+    full = _poses(Scheduler(GRAPH, 6, seed=8, avoidance=False), 320)
     np.testing.assert_array_equal(after, full[120:][:, [0, 2, 3, 5]])
     assert s.segment_ids.shape == s.labels.shape == (4,)
 

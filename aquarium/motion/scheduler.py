@@ -31,6 +31,7 @@ import numpy as np
 
 from aquarium.errors import AquariumError
 from aquarium.motion import fish_random
+from aquarium.motion.avoidance import Avoidance, Placements
 from aquarium.motion.control_points import ARRIVE_RADIUS_M, ControlQueues
 from aquarium.motion.graph import SegmentGraph, build_graph
 from aquarium.motion.library import SegmentLibrary
@@ -63,6 +64,15 @@ REJECTION_DRAWS = 6
 # Moves tested in the second round for a fish whose first draws all failed (see _choose_any).
 SEARCH_MOVES = 32
 START_TRIES = 200
+# Start draws a fish retries while its first segment would meet another fish's.
+START_AVOID_TRIES = 20
+# Candidates a seeking fish tests for clearance, best planned first (see _choose_steered).
+STEER_OPTIONS = 8
+# More moves a free fish whose picks are all blocked by other fish tests (see _clearest).
+BLOCKED_OPTIONS = 24
+# A free fish prefers moves that keep this much more than clear of the others (body lengths):
+# a move that only just clears leaves the next fish to choose no room.
+COMFORT_BL = 0.1
 # Per-fish arrays (K, ...) that adding and removing fish resize (see add_fish, remove_fish).
 PER_FISH = (
     "body_length", "scale", "lower", "upper", "segment", "flip", "_y_scale", "frame", "origin",
@@ -84,6 +94,8 @@ class Scheduler:
     start : optional G of the first frame, (3,) for all fish or (K, 3), metres; default seeded
         positions inside the tank.
     wall_margin_bl : distance G keeps from the glass, in body lengths.
+    avoidance : fish keep clear of each other's planned frames where they can
+        (:mod:`aquarium.motion.avoidance`); off, each fish swims as if alone.
 
     Raises AquariumError when the start is outside the tank or no segment fits there, and when
     no short cycle of the library can circle inside the tank (no recovery orbit).
@@ -105,6 +117,7 @@ class Scheduler:
         seed: int = 0,
         start: np.ndarray | None = None,
         wall_margin_bl: float = WALL_MARGIN_BODY_LENGTHS,
+        avoidance: bool = True,
     ):
         self.graph = source if isinstance(source, SegmentGraph) else build_graph(source)
         self.database: SegmentDatabase = build_database(self.graph)
@@ -137,6 +150,7 @@ class Scheduler:
         self.paths = build_paths(db, self.orbits)
         self.bounds = sector_bounds(db, self.paths)
         self.rule = TankRule(db, self.successors, self.bounds)
+        self.avoidance = Avoidance(db, tank.lower, tank.size) if avoidance else None
         self.frame_index = 0
         # Selections where no option passed the table test and a recovery path was taken.
         self.recoveries = 0
@@ -449,9 +463,77 @@ class Scheduler:
         best = plan.score.argmin(axis=1)
         chosen = plan.moves[np.arange(n), best]
         stuck = np.flatnonzero(~np.isfinite(plan.score[np.arange(n), best]))
+        if self.avoidance is not None:
+            order = np.argsort(plan.score, axis=1, kind="stable")[:, :STEER_OPTIONS]
+            rows = np.arange(n)[:, None]
+            ranked = np.where(np.isfinite(plan.score[rows, order]), plan.moves[rows, order], -1)
+            has = np.flatnonzero(ranked[:, 0] >= 0)
+            if len(has):
+                chosen[has] = self._clearest(fish[has], ranked[has])
         if len(stuck):
             chosen[stuck] = self._fallback(fish[stuck], state[stuck], plan.moves[stuck])
         return chosen
+
+    def placements(self) -> Placements:
+        """The placed plans of every fish (views of the scheduler's arrays)."""
+        return Placements(self.origin, self.cos, self.sin, self.scale, self.flip, self._row,
+                          self._end_row)
+
+    def _clearest(self, fish: np.ndarray, candidates: np.ndarray,
+                  state: np.ndarray | None = None) -> np.ndarray:
+        """Per fish (n,) the first of its candidates (n, W) (-1 padding, at least one real)
+        that keeps clear of the other fish's plans; for a fish whose candidates are all
+        blocked, the first clear one among up to ``BLOCKED_OPTIONS`` more random moves of its
+        joint ``state`` (n,) that the tank rule allows, else the one with the most clearance.
+
+        The first candidate alone is tested first: it is usually clear, and testing one
+        instead of W is what keeps avoidance cheap."""
+        avoid = self.avoidance
+        where = self.placements()
+        rows = np.arange(len(fish))
+        first = (candidates >= 0).argmax(axis=1)
+        chosen = candidates[rows, first]
+        near = avoid.neighbours(fish, where, self._poses[:, POSITION], self.frame_index,
+                                self.database.max_step)
+        args = (self.origin[fish], self.cos[fish], self.sin[fish], self.scale[fish])
+        comfort = COMFORT_BL * self.body_length[fish]
+        gap = avoid.clearance(*args, chosen[:, None], near, where, comfort)[:, 0]
+        blocked = np.flatnonzero(gap < comfort)
+        if not len(blocked):
+            return chosen
+        b = fish[blocked]
+        options = candidates[blocked]
+        if state is not None:
+            db = self.database
+            s = state[blocked]
+            count = (db.state_start[s + 1] - db.state_start[s])[:, None]
+            draw = (self._uniform(b, BLOCKED_OPTIONS) * count).astype(np.int64)
+            extra = self.successors[s[:, None], draw]
+            extra = np.where(self._candidates_allowed(b, extra), extra, -1)
+            options = np.concatenate([options, extra], axis=1)
+        gaps = avoid.clearance(self.origin[b], self.cos[b], self.sin[b], self.scale[b],
+                               options, near[blocked], where, comfort[blocked])
+        roomy = gaps >= comfort[blocked, None]
+        clear = gaps >= 0
+        pick = np.where(roomy.any(axis=1), roomy.argmax(axis=1),
+                        np.where(clear.any(axis=1), clear.argmax(axis=1), gaps.argmax(axis=1)))
+        chosen[blocked] = options[np.arange(len(b)), pick]
+        return chosen
+
+    def _start_clear(self, fish: np.ndarray) -> np.ndarray:
+        """(n,) bool: the first segments just entered by ``fish`` (shown from frame 0 now) keep
+        clear of every other fish's plan (fish not placed yet have none: rows past their
+        ends)."""
+        plans = self.placements()
+        # The test compares a move's frame 1 + m with the others' rows m frames after the
+        # choice; a starter shows its frame 1 one frame from now, when the others show row + 1.
+        where = Placements(plans.origin, plans.cos, plans.sin, plans.scale, plans.flip,
+                           plans.row + 1, plans.end_row)
+        near = self.avoidance.neighbours(fish, where, self.origin, self.frame_index,
+                                         self.database.max_step)
+        gap = self.avoidance.clearance(self.origin[fish], self.cos[fish], self.sin[fish],
+                                       self.scale[fish], self.moves[fish][:, None], near, where)
+        return gap[:, 0] >= 0
 
     def _candidates_allowed(self, fish: np.ndarray, candidates: np.ndarray) -> np.ndarray:
         """The tank rule (n, W) bool for candidate moves (n, W) of ``fish`` (n,) at their
@@ -480,6 +562,13 @@ class Scheduler:
         moves = db.state_moves[first_member + draw]  # (n, REJECTION_DRAWS)
         ok = self._candidates_allowed(fish, moves)
         chosen = moves[np.arange(n), ok.argmax(axis=1)]
+        if self.avoidance is not None:
+            has = np.flatnonzero(ok.any(axis=1))
+            if len(has):
+                # The draws are in random order, so the first clear allowed one is uniform
+                # over the clear allowed draws.
+                chosen[has] = self._clearest(fish[has], np.where(ok[has], moves[has], -1),
+                                             state[has])
         rest = np.flatnonzero(~ok.any(axis=1))
         if len(rest):
             chosen[rest] = self._choose_any(fish[rest], state[rest])
@@ -512,6 +601,9 @@ class Scheduler:
             moves = self.successors[b[:, None], draw]
             ok = self._candidates_allowed(f, moves)
             pick = moves[np.arange(len(big)), ok.argmax(axis=1)]
+            if self.avoidance is not None and ok.any():
+                has = np.flatnonzero(ok.any(axis=1))
+                pick[has] = self._clearest(f[has], np.where(ok[has], moves[has], -1))
             none = np.flatnonzero(~ok.any(axis=1))
             if len(none):
                 pick[none] = self._fallback(f[none], b[none], moves[none])
@@ -524,6 +616,12 @@ class Scheduler:
         """A uniform random allowed option per row; rows with none fall back (see below)."""
         keys = np.where(ok, self._uniform(fish, ok.shape[1]), -1.0)
         chosen = options[np.arange(len(options)), keys.argmax(axis=1)]
+        has = np.flatnonzero(ok.any(axis=1))
+        if self.avoidance is not None and len(has):
+            # The allowed options in random order: the first clear one is uniform over them.
+            order = np.argsort(-keys[has], axis=1, kind="stable")
+            ranked = np.take_along_axis(np.where(ok[has], options[has], -1), order, axis=1)
+            chosen[has] = self._clearest(fish[has], ranked)
         stuck = np.flatnonzero(~ok.any(axis=1))
         if len(stuck):
             chosen[stuck] = self._fallback(fish[stuck], speed_bin[stuck], options[stuck])
@@ -585,7 +683,7 @@ class Scheduler:
                 )
         has_start = np.flatnonzero(np.diff(self.database.state_start) > 0)
         pending = np.arange(k)
-        for _ in range(START_TRIES):
+        for try_ in range(START_TRIES):
             f = fish[pending]
             u = self._uniform(f, 5)
             if fixed:
@@ -604,6 +702,8 @@ class Scheduler:
             if found.any():
                 pick = self._choose_random(f[found], state[found])
                 self._enter(f[found], pick, first_frame=0)
+                if self.avoidance is not None and try_ < START_AVOID_TRIES:
+                    found[found] = self._start_clear(f[found])
             pending = pending[~found]
             if not len(pending):
                 return

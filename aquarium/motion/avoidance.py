@@ -1,0 +1,238 @@
+"""Keeping fish out of each other (beyond the paper, which had one fish).
+
+Every fish's current segment is placed when it is chosen, so its frames until the segment ends
+are known in advance: its *plan*. A fish choosing its next move tests each candidate, frame by
+frame, against the plans of the other fish for as long as both are known, and prefers a move
+that keeps clear; when none does, the one with the most clearance. A fish whose plan ends
+earlier chooses later, against this fish's plan, so two committed plans cross only when one of
+the fish had no clear move at all.
+
+Bodies are tested as two capsules each: snout (joint 0) to joint 4, and joint 4 to the base
+of the tail fin (joint 7), each grown by the half-width at the widest station plus the farthest
+the bent centreline strays from that chord in that frame (precomputed per library frame; at
+most 1.4 cm for a 0.2 m fish of the default library, against 5.4 cm for one chord). A capsule
+holds its piece of the centreline tube, so capsules that keep clear mean bodies that do not
+overlap (:mod:`aquarium.motion.body_clearance` measures the centrelines themselves). Pairs of
+capsules whose bounding spheres keep clear need no exact distance (the spheres' gap is a lower
+bound of theirs), which leaves the exact test to the few pairs that come close.
+
+Neighbours: every other fish when there are at most ``ALL_PAIRS_MAX``; beyond, the fish in the
+27 grid cells around the chooser (cells as large as the farthest two plans can bring two fish
+together), at most ``MAX_NEIGHBOURS``, the chooser's own cell first. The grid is rebuilt every
+``GRID_EVERY`` frames; cells are grown by the distance fish can swim in that time.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from aquarium.body.skeleton import local_joints, to_world
+from aquarium.motion.body_clearance import HALF_WIDTH_BL, segment_distance
+from aquarium.motion.scheduler_database import SegmentDatabase, move_flip, move_segment
+
+ALL_PAIRS_MAX = 160
+MAX_NEIGHBOURS = 8
+GRID_EVERY = 8
+# Longest stretch of a candidate tested (frames): the longest segments of the libraries here
+# are 50 frames, so a whole candidate is tested.
+HORIZON = 64
+
+
+@dataclass(frozen=True)
+class Placements:
+    """The placed plans of all K fish, as the scheduler holds them (read only).
+
+    origin (K, 3) m, cos / sin (K,) of the heading, scale (K,), flip (K,) +1 / -1, row (K,)
+    the packed row shown now, end_row (K,) one past the plan's last row.
+    """
+
+    origin: np.ndarray
+    cos: np.ndarray
+    sin: np.ndarray
+    scale: np.ndarray
+    flip: np.ndarray
+    row: np.ndarray
+    end_row: np.ndarray
+
+
+# Joints (indices into the skeleton's 6) that end the two capsules of a body.
+CAPSULE_JOINTS = (0, 3, 5)
+
+
+class Avoidance:
+    """Clearance of candidate moves against the other fish's plans, over one database.
+
+    Attributes
+    ----------
+    points : (F, 3, 3) float64, joints 0, 4 and 7 of every packed frame, in its segment's
+        local frame at library scale (m): the ends of the two capsules.
+    pad : (F, 2) float64, each capsule's half-width plus its chord's distance to the farthest
+        joint it covers (m).
+    """
+
+    def __init__(self, database: SegmentDatabase, tank_lower: np.ndarray, tank_size: np.ndarray):
+        db = self.database = database
+        local = np.zeros_like(db.poses)
+        local[:, 3:] = db.poses[:, 3:]
+        joints = to_world(local, local_joints(local, db.body_length_m))  # (F, 6, 3) about G
+        g = db.poses[:, None, :3]
+        self.points = g + joints[:, list(CAPSULE_JOINTS)]
+        pads = []
+        for first, last in zip(CAPSULE_JOINTS[:-1], CAPSULE_JOINTS[1:], strict=True):
+            piece = joints[:, first : last + 1]
+            chord = piece[:, -1] - piece[:, 0]
+            u = np.einsum("fji,fi->fj", piece - piece[:, :1], chord) / np.einsum(
+                "fi,fi->f", chord, chord)[:, None]
+            nearest = piece[:, :1] + np.clip(u, 0, 1)[..., None] * chord[:, None]
+            pads.append(np.linalg.norm(piece - nearest, axis=-1).max(axis=1))
+        self.pad = HALF_WIDTH_BL * db.body_length_m + np.stack(pads, axis=1)
+        # Grid: a fish's plan keeps it within reach of where it is now.
+        self.reach = float(np.linalg.norm(self.points - g, axis=-1).max() + self.pad.max())
+        self.tank_lower = np.asarray(tank_lower, dtype=np.float64)
+        self.tank_size = np.asarray(tank_size, dtype=np.float64)
+        self._grid_frame = -GRID_EVERY
+        self._grid = None
+
+    # -------------------------------------------------------------------------------------
+
+    def _placed(self, rows, origin, cos, sin, scale, flip):
+        """World capsule ends (..., 3, 3) of packed ``rows`` (...) under placements given with
+        a trailing axis of one (origin (..., 1, 3), the others (..., 1))."""
+        local = self.points[rows]
+        x, y, z = local[..., 0], local[..., 1], local[..., 2]
+        return origin + scale[..., None] * np.stack(
+            [cos * x + sin * z, flip * y, cos * z - sin * x], axis=-1)
+
+    def neighbours(self, fish: np.ndarray, where: Placements, positions: np.ndarray,
+                   frame: int, max_step: float) -> np.ndarray:
+        """(n, M) int64 neighbours of ``fish`` (n,) (-1 padding), never the fish itself."""
+        k = len(where.row)
+        if k <= ALL_PAIRS_MAX:
+            others = np.broadcast_to(np.arange(k), (len(fish), k))
+            return np.where(others == fish[:, None], -1, others)
+        if self._grid is None or frame - self._grid_frame >= GRID_EVERY or \
+                self._grid[0] != k:
+            self._build_grid(where, positions, frame, max_step)
+        _, size, dims, order, start, _ = self._grid
+        cell = np.clip(((positions[fish] - self.tank_lower) / size).astype(np.int64), 0,
+                       dims - 1)
+        offsets = _CELL_OFFSETS
+        near = cell[:, None, :] + offsets[None]
+        valid = np.all((near >= 0) & (near < dims), axis=-1)
+        key = (near[..., 0] * dims[1] + near[..., 1]) * dims[2] + near[..., 2]
+        key = np.where(valid, key, 0)
+        count = np.where(valid, start[key + 1] - start[key], 0)  # (n, 27)
+        cum = np.cumsum(count, axis=1)
+        slot = np.arange(MAX_NEIGHBOURS + 1)
+        which = (cum[:, :, None] <= slot[None, None, :]).sum(axis=1)  # (n, M + 1) cell column
+        which = np.minimum(which, 26)
+        rows = np.arange(len(fish))[:, None]
+        before = cum[rows, which] - count[rows, which]
+        member = order[np.minimum(start[key[rows, which]] + slot - before, k - 1)]
+        member = np.where(slot < cum[:, -1:], member, -1)
+        member = np.where(member == fish[:, None], -1, member)
+        # Drop the extra slot where the fish itself was not among the first M.
+        keep = np.argsort(member < 0, axis=1, kind="stable")[:, :MAX_NEIGHBOURS]
+        return member[rows, keep]
+
+    def _build_grid(self, where, positions, frame, max_step):
+        k = len(where.row)
+        size = 2 * (self.reach * where.scale.max() + GRID_EVERY * max_step * where.scale.max())
+        dims = np.maximum(np.ceil(self.tank_size / size).astype(np.int64), 1)
+        cell = np.clip(((positions - self.tank_lower) / size).astype(np.int64), 0, dims - 1)
+        key = (cell[:, 0] * dims[1] + cell[:, 1]) * dims[2] + cell[:, 2]
+        order = np.argsort(key, kind="stable")
+        start = np.searchsorted(key[order], np.arange(dims.prod() + 1))
+        self._grid = (k, size, dims, order, start, frame)
+        self._grid_frame = frame
+
+    def clearance(
+        self,
+        start: np.ndarray,
+        cos: np.ndarray,
+        sin: np.ndarray,
+        scale: np.ndarray,
+        moves: np.ndarray,
+        neighbours: np.ndarray,
+        where: Placements,
+        margin: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Clearance (n, W) float64 of each candidate move (n, W) of n choosers, placed at G
+        ``start`` (n, 3) with heading cos / sin (n,) and ``scale`` (n,), against the plans of
+        their ``neighbours`` (n, M), over the frames both are known: the least gap (m) where
+        it is >= 0 (clear; +inf where nothing is known to meet); where capsules overlap, minus
+        the sum over frames of the overlap depth (m frames), so that among blocked moves the
+        one that overlaps least, and most briefly, scores highest (one already touching a
+        fish when it chooses leaves it soonest). -inf for padding (moves -1). Gaps below
+        ``margin`` (n,) m (default 0) are exact; larger ones may be lower bounds (from boxes and
+        bounding spheres), which is all a choice between "clear by the margin" and not needs."""
+        db = self.database
+        n, w = moves.shape
+        seg, flip = move_segment(np.maximum(moves, 0)), move_flip(np.maximum(moves, 0))
+        length = db.length[seg]
+        h = int(min(HORIZON, length.max() - 1)) if n else 0
+        m = np.arange(h)
+        # The candidate's frame 1 + m is shown m frames from now (frame 0 is the joint pose).
+        crow = db.offset[seg][..., None] + np.minimum(1 + m, length[..., None] - 1)  # (n, W, H)
+        cvalid = ((1 + m) < length[..., None]) & (moves >= 0)[..., None]
+        c = self._placed(crow, start[:, None, None, None], cos[:, None, None, None],
+                         sin[:, None, None, None], scale[:, None, None, None],
+                         flip[..., None, None])  # (n, W, H, 3, 3)
+        cpad = self.pad[crow] * scale[:, None, None, None]  # (n, W, H, 2)
+        j = np.maximum(neighbours, 0)  # (n, M)
+        jrow = where.row[j][..., None] + m  # (n, M, H)
+        jvalid = (jrow < where.end_row[j][..., None]) & (neighbours >= 0)[..., None]
+        jrow = np.minimum(jrow, where.end_row[j][..., None] - 1)
+        scale_j = where.scale[j][..., None, None]
+        o = self._placed(jrow, where.origin[j][:, :, None, None], where.cos[j][..., None, None],
+                         where.sin[j][..., None, None], scale_j,
+                         where.flip[j][..., None, None])  # (n, M, H, 3, 3)
+        opad = self.pad[jrow] * scale_j  # (n, M, H, 2)
+        per_frame = np.full((n, w, h), np.inf)
+        # Whole-plan boxes first: a candidate and a plan whose boxes (grown by the pads) keep
+        # apart cannot meet, and most pairs are such in a tank of a few dozen fish.
+        margin = np.zeros(n) if margin is None else margin
+        c_lo, c_hi = _box(c, cpad + margin[:, None, None, None], cvalid)  # (n, W, 3)
+        o_lo, o_hi = _box(o, opad, jvalid)  # (n, M, 3)
+        meet = np.all((c_lo[:, :, None] <= o_hi[:, None]) & (o_lo[:, None] <= c_hi[:, :, None]),
+                      axis=-1)  # (n, W, M)
+        a, wc, b = np.nonzero(meet)
+        if len(a):
+            ca, ob = c[a, wc], o[a, b]  # (P, H, 3, 3)
+            both = cvalid[a, wc] & jvalid[a, b]  # (P, H)
+            # Bounding spheres of the capsules: centre, half-length plus pad; (P, H, 2, 2).
+            cc, oc = (ca[..., 1:, :] + ca[..., :-1, :]) / 2, (ob[..., 1:, :] + ob[..., :-1, :]) / 2
+            cr = np.linalg.norm(ca[..., 1:, :] - ca[..., :-1, :], axis=-1) / 2 + cpad[a, wc]
+            orad = np.linalg.norm(ob[..., 1:, :] - ob[..., :-1, :], axis=-1) / 2 + opad[a, b]
+            gap = np.linalg.norm(cc[:, :, :, None] - oc[:, :, None], axis=-1) - (
+                cr[:, :, :, None] + orad[:, :, None])
+            close = np.nonzero((gap < margin[a, None, None, None]) & both[..., None, None])
+            if len(close[0]):
+                r, t, p, q = close
+                exact = segment_distance(ca[r, t, p], ca[r, t, p + 1], ob[r, t, q], ob[r, t, q + 1])
+                gap[close] = exact - cpad[a[r], wc[r], t, p] - opad[a[r], b[r], t, q]
+            gap = np.where(both, gap.min(axis=(2, 3)), np.inf)  # (P, H)
+            np.minimum.at(per_frame, (a, wc), gap)
+        least = per_frame.min(axis=2, initial=np.inf)
+        depth = np.minimum(per_frame, 0.0).sum(axis=2)
+        score = np.where(least >= 0, least, depth)
+        return np.where(moves >= 0, score, -np.inf)
+
+
+def _box(points: np.ndarray, pad: np.ndarray, valid: np.ndarray):
+    """Lower and upper corners (..., 3) of capsule ends ``points`` (..., H, 3, 3) grown by
+    their pads (..., H, 2) over the frames where ``valid`` (..., H); empty boxes where none."""
+    grow = pad.max(axis=-1)[..., None, None]
+    mask = valid[..., None, None]
+    lo = np.where(mask, points - grow, np.inf).min(axis=(-3, -2))
+    hi = np.where(mask, points + grow, -np.inf).max(axis=(-3, -2))
+    return lo, hi
+
+
+_CELL_OFFSETS = np.array(
+    sorted(((a, b, c) for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (-1, 0, 1)),
+           key=lambda o: (abs(o[0]) + abs(o[1]) + abs(o[2]), o)),
+    dtype=np.int64,
+)
