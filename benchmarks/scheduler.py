@@ -7,7 +7,9 @@ motion with short segments, so more fish choose a next segment each frame; built
 in memory if the asset is missing). ``fallbacks`` counts selections, over all runs, where not
 even a recovery path fitted (the scheduler's last resort, which the tank rule should never need;
 expected 0), and ``recoveries`` those where no random choice passed the table test and a
-recovery move was taken.
+recovery move was taken. Avoidance is on (the default): in crowds of more than
+``ALL_PAIRS_MAX`` fish it tests a budget of choosers on one frame in ``CROWD_EVERY``, so the
+mean per frame (``ms_per_frame_mean``) is quoted beside the median.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from aquarium.motion.synthetic_library import (
 
 
 def measure(graph) -> dict:
-    result, fallbacks, recoveries = {}, 0, 0
+    result, mean, fallbacks, recoveries = {}, {}, 0, 0
     for k in (10, 1000, 10000):
         s = Scheduler(graph, k, seed=1)
         for _ in range(200):  # warm-up: spread the fish over their segments
@@ -37,10 +39,12 @@ def measure(graph) -> dict:
             s.advance()
             times.append(time.perf_counter() - t)
         result[str(k)] = round(float(np.median(times)) * 1e3, 4)
+        mean[str(k)] = round(float(np.mean(times)) * 1e3, 4)
         fallbacks += s.fallbacks
         recoveries += s.recoveries
-    return {"ms_per_frame": result, "segments": int(s.database.n_segments),
-            "fallbacks": fallbacks, "recoveries": recoveries}
+    return {"ms_per_frame": result, "ms_per_frame_mean": mean,
+            "segments": int(s.database.n_segments), "fallbacks": fallbacks,
+            "recoveries": recoveries}
 
 
 def main() -> None:

@@ -18,8 +18,11 @@ bound of theirs), which leaves the exact test to the few pairs that come close.
 
 Neighbours: every other fish when there are at most ``ALL_PAIRS_MAX``; beyond, the fish in the
 27 grid cells around the chooser (cells as large as the farthest two plans can bring two fish
-together), at most ``MAX_NEIGHBOURS``, the chooser's own cell first. The grid is rebuilt every
-``GRID_EVERY`` frames; cells are grown by the distance fish can swim in that time.
+together), at most ``MAX_NEIGHBOURS``, the chooser's own cell first, and fewer when many fish
+choose at once (``PAIR_BUDGET``): in crowds of thousands, far denser than bodies can keep
+apart, avoidance thins out instead of costing more than the rest of the frame. The grid is
+rebuilt every ``GRID_EVERY`` frames; cells are grown by the distance fish can swim in that
+time.
 """
 
 from __future__ import annotations
@@ -33,7 +36,10 @@ from aquarium.motion.body_clearance import HALF_WIDTH_BL, segment_distance
 from aquarium.motion.scheduler_database import SegmentDatabase, move_flip, move_segment
 
 ALL_PAIRS_MAX = 160
-MAX_NEIGHBOURS = 8
+MAX_NEIGHBOURS = 4
+# Chooser-neighbour pairs tested per call at most: with many choosers at once (thousands of
+# fish) each gets fewer neighbours, the nearest cells first, down to none (see neighbours).
+PAIR_BUDGET = 1200
 GRID_EVERY = 8
 # Longest stretch of a candidate tested (frames): the longest segments of the libraries here
 # are 50 frames, so a whole candidate is tested.
@@ -107,9 +113,11 @@ class Avoidance:
 
     def neighbours(self, fish: np.ndarray, where: Placements, positions: np.ndarray,
                    frame: int, max_step: float) -> np.ndarray:
-        """(n, M) int64 neighbours of ``fish`` (n,) (-1 padding), never the fish itself."""
+        """(n, M) int64 neighbours of ``fish`` (n,) (-1 padding), never the fish itself; at most
+        ``PAIR_BUDGET`` pairs in all (M may be 0)."""
         k = len(where.row)
-        if k <= ALL_PAIRS_MAX:
+        cap = PAIR_BUDGET // max(len(fish), 1)
+        if k <= ALL_PAIRS_MAX and k - 1 <= cap:
             others = np.broadcast_to(np.arange(k), (len(fish), k))
             return np.where(others == fish[:, None], -1, others)
         if self._grid is None or frame - self._grid_frame >= GRID_EVERY or \
@@ -125,7 +133,10 @@ class Avoidance:
         key = np.where(valid, key, 0)
         count = np.where(valid, start[key + 1] - start[key], 0)  # (n, 27)
         cum = np.cumsum(count, axis=1)
-        slot = np.arange(MAX_NEIGHBOURS + 1)
+        most = min(MAX_NEIGHBOURS, cap)
+        if most == 0:
+            return np.zeros((len(fish), 0), dtype=np.int64)
+        slot = np.arange(most + 1)
         which = (cum[:, :, None] <= slot[None, None, :]).sum(axis=1)  # (n, M + 1) cell column
         which = np.minimum(which, 26)
         rows = np.arange(len(fish))[:, None]
@@ -134,7 +145,7 @@ class Avoidance:
         member = np.where(slot < cum[:, -1:], member, -1)
         member = np.where(member == fish[:, None], -1, member)
         # Drop the extra slot where the fish itself was not among the first M.
-        keep = np.argsort(member < 0, axis=1, kind="stable")[:, :MAX_NEIGHBOURS]
+        keep = np.argsort(member < 0, axis=1, kind="stable")[:, :most]
         return member[rows, keep]
 
     def _build_grid(self, where, positions, frame, max_step):
@@ -214,7 +225,10 @@ class Avoidance:
                 exact = segment_distance(ca[r, t, p], ca[r, t, p + 1], ob[r, t, q], ob[r, t, q + 1])
                 gap[close] = exact - cpad[a[r], wc[r], t, p] - opad[a[r], b[r], t, q]
             gap = np.where(both, gap.min(axis=(2, 3)), np.inf)  # (P, H)
-            np.minimum.at(per_frame, (a, wc), gap)
+            # nonzero lists the pairs in (chooser, candidate) order: reduce each run at once.
+            pair = a * w + wc
+            run = np.flatnonzero(np.r_[True, pair[1:] != pair[:-1]])
+            per_frame.reshape(n * w, h)[pair[run]] = np.minimum.reduceat(gap, run, axis=0)
         least = per_frame.min(axis=2, initial=np.inf)
         depth = np.minimum(per_frame, 0.0).sum(axis=2)
         score = np.where(least >= 0, least, depth)

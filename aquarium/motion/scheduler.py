@@ -31,7 +31,7 @@ import numpy as np
 
 from aquarium.errors import AquariumError
 from aquarium.motion import fish_random
-from aquarium.motion.avoidance import Avoidance, Placements
+from aquarium.motion.avoidance import ALL_PAIRS_MAX, Avoidance, Placements
 from aquarium.motion.control_points import ARRIVE_RADIUS_M, ControlQueues
 from aquarium.motion.graph import SegmentGraph, build_graph
 from aquarium.motion.library import SegmentLibrary
@@ -73,6 +73,15 @@ BLOCKED_OPTIONS = 24
 # A free fish prefers moves that keep this much more than clear of the others (body lengths):
 # a move that only just clears leaves the next fish to choose no room.
 COMFORT_BL = 0.1
+# At most this many choosers a frame are tested for clearance, and this many of them, blocked,
+# test more moves (only in tanks of at most ALL_PAIRS_MAX fish): in crowds of thousands,
+# denser than bodies can keep apart, avoidance thins out rather than cost more than the rest
+# of the frame.
+CHOOSER_BUDGET = 16
+BLOCKED_BUDGET = 8
+# ... and in tanks of more than ALL_PAIRS_MAX fish, choosers are tested on one frame in this
+# many, once a frame.
+CROWD_EVERY = 3
 # Per-fish arrays (K, ...) that adding and removing fish resize (see add_fish, remove_fish).
 PER_FISH = (
     "body_length", "scale", "lower", "upper", "segment", "flip", "_y_scale", "frame", "origin",
@@ -151,6 +160,7 @@ class Scheduler:
         self.bounds = sector_bounds(db, self.paths)
         self.rule = TankRule(db, self.successors, self.bounds)
         self.avoidance = Avoidance(db, tank.lower, tank.size) if avoidance else None
+        self._crowd_tested = -1  # the last frame a crowd's choosers were tested
         self.frame_index = 0
         # Selections where no option passed the table test and a recovery path was taken.
         self.recoveries = 0
@@ -469,7 +479,7 @@ class Scheduler:
             ranked = np.where(np.isfinite(plan.score[rows, order]), plan.moves[rows, order], -1)
             has = np.flatnonzero(ranked[:, 0] >= 0)
             if len(has):
-                chosen[has] = self._clearest(fish[has], ranked[has])
+                chosen[has] = self._clearest(fish[has], ranked[has], state[has])
         if len(stuck):
             chosen[stuck] = self._fallback(fish[stuck], state[stuck], plan.moves[stuck])
         return chosen
@@ -493,13 +503,28 @@ class Scheduler:
         rows = np.arange(len(fish))
         first = (candidates >= 0).argmax(axis=1)
         chosen = candidates[rows, first]
+        crowd = self.n_fish > ALL_PAIRS_MAX
+        if crowd and (self.frame_index % CROWD_EVERY or self._crowd_tested == self.frame_index):
+            return chosen
+        self._crowd_tested = self.frame_index
+        # In crowds of thousands only so many choosers a frame are tested (a different share
+        # each frame, by a hash of fish and frame); the rest keep their first candidate.
+        if len(fish) > CHOOSER_BUDGET:
+            spread = (fish.astype(np.uint64) * np.uint64(2654435761)
+                      + np.uint64(self.frame_index)) % np.uint64(2**32)
+            tested = np.sort(np.argsort(spread, kind="stable")[:CHOOSER_BUDGET])
+            chosen[tested] = self._clearest(fish[tested], candidates[tested], None
+                                            if state is None else state[tested])
+            return chosen
         near = avoid.neighbours(fish, where, self._poses[:, POSITION], self.frame_index,
                                 self.database.max_step)
+        if not near.shape[1]:
+            return chosen
         args = (self.origin[fish], self.cos[fish], self.sin[fish], self.scale[fish])
         comfort = COMFORT_BL * self.body_length[fish]
         gap = avoid.clearance(*args, chosen[:, None], near, where, comfort)[:, 0]
-        blocked = np.flatnonzero(gap < comfort)
-        if not len(blocked):
+        blocked = np.flatnonzero(gap < comfort)[:BLOCKED_BUDGET]
+        if not len(blocked) or crowd:
             return chosen
         b = fish[blocked]
         options = candidates[blocked]
@@ -513,10 +538,11 @@ class Scheduler:
             options = np.concatenate([options, extra], axis=1)
         gaps = avoid.clearance(self.origin[b], self.cos[b], self.sin[b], self.scale[b],
                                options, near[blocked], where, comfort[blocked])
-        roomy = gaps >= comfort[blocked, None]
-        clear = gaps >= 0
-        pick = np.where(roomy.any(axis=1), roomy.argmax(axis=1),
-                        np.where(clear.any(axis=1), clear.argmax(axis=1), gaps.argmax(axis=1)))
+        # Clear with room, then clear; the first of the best kind (the candidates are in random
+        # or planned order); else the least overlap.
+        rank = np.where(gaps >= comfort[blocked, None], 2, np.where(gaps >= 0, 1, 0))
+        top = rank.max(axis=1)
+        pick = np.where(top > 0, (rank == top[:, None]).argmax(axis=1), gaps.argmax(axis=1))
         chosen[blocked] = options[np.arange(len(b)), pick]
         return chosen
 
