@@ -141,3 +141,43 @@ def test_module_paths_do_not_depend_on_the_working_directory(tmp_path, monkeypat
     shaders.read_shader_file.cache_clear()
     text = shaders.read_shader_file("fish_body.vert")
     assert text == (Path(__file__).resolve().parents[1] / "shaders" / "fish_body.vert").read_text()
+
+
+def test_render_schedules_fish_from_the_packaged_library_by_default(tmp_path):
+    from aquarium.body.model import FishModel
+    from aquarium.motion.scheduler import Scheduler
+    from aquarium.motion.synthetic_library import read_default_library
+    from aquarium.tank import DEFAULT_TANK
+    from aquarium.views import OrthoView
+
+    size = (320, 180)
+    scheduled, swum, empty = tmp_path / "s.png", tmp_path / "w.png", tmp_path / "e.png"
+    common = ("--camera", "top", "--size", "320x180", "--seed", "3")
+    for args in (("--fish", "2", "--out", str(scheduled)),
+                 ("--fish", "2", "--swimmer", "--out", str(swum)),
+                 ("--fish", "0", "--out", str(empty))):
+        result = render(*args, *common)
+        assert result.returncode == 0, result.stderr
+    # Independently: the first frame of two fish scheduled from the packaged library.
+    poses = Scheduler(read_default_library(), 2, body_length=0.2, seed=3).advance()
+    view = OrthoView.fit_tank("top", size, DEFAULT_TANK)
+    model = FishModel()
+    mask = np.zeros(size[::-1], dtype=bool)
+    for pose in poses:
+        mask |= model.silhouette(pose, view) > 0
+    base = cv2.imread(str(empty)).astype(int)
+    changed = np.abs(cv2.imread(str(scheduled)).astype(int) - base).sum(axis=2) > 10
+    near = cv2.dilate(mask.astype(np.uint8), np.ones((5, 5), np.uint8)) > 0
+    assert mask.sum() > 100
+    assert changed[near].sum() / changed.sum() > 0.95  # the fish are where the scheduler put them
+    assert scheduled.read_bytes() != swum.read_bytes()  # --swimmer moves them otherwise
+
+
+def test_motion_options_conflict_in_one_line(tmp_path):
+    out = tmp_path / "x.png"
+    for args, named in ((["--swimmer", "--library", "lib.json"], "choose one source"),
+                        (["--fps", "25"], "--fps")):
+        result = render(*args, "--out", str(out))
+        assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1
+        assert named in result.stderr
+    assert not out.exists()

@@ -15,6 +15,8 @@ from aquarium.errors import AquariumError
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.swimmer import Swimmer
 
+SINGLE_FRAME_FPS = 30.0
+
 
 @runtime_checkable
 class MotionSource(Protocol):
@@ -118,11 +120,13 @@ class RecordedMotion:
 
     @classmethod
     def read(cls, path: os.PathLike | str, lengths: np.ndarray | float) -> RecordedMotion:
-        """The motion in a poses.csv (a ``fish`` column for several fish)."""
+        """The motion in a poses.csv (a ``fish`` column for several fish). A file of one frame
+        has no frame rate; it plays at ``SINGLE_FRAME_FPS`` (it never changes anyway)."""
         from aquarium.pose import read_poses, track_by_fish
 
         track = read_poses(path)
-        return cls(track_by_fish(track, path), track.fps, lengths)
+        fps = track.fps if len(np.unique(track.time_s)) > 1 else SINGLE_FRAME_FPS
+        return cls(track_by_fish(track, path), fps, lengths)
 
     @property
     def n_frames(self) -> int:

@@ -1,5 +1,5 @@
 """Rendering swimming fish to a file: what ``aquarium render`` does once its arguments are
-checked."""
+checked. The motion comes from any :class:`aquarium.motion.source.MotionSource`."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from typing import TextIO
 import numpy as np
 from tqdm import tqdm
 
-from aquarium.motion.swimmer import Swimmer
+from aquarium.motion.source import MotionSource
 from aquarium.render.cameras import Camera, OrbitCamera, OrthoCamera
 from aquarium.render.capture import video_writer, write_png
 from aquarium.render.context import RenderTarget, check_gl_error, create_offscreen_context
@@ -28,47 +28,32 @@ def camera_for(name: str, size: tuple[int, int], tank: Tank = DEFAULT_TANK) -> C
 def render_to_file(
     *,
     out: Path,
-    fish: int,
+    motion: MotionSource | None,
     frames: int,
     size: tuple[int, int],
     camera: str,
     seed: int,
-    fish_length: float,
-    fps: float,
     video: bool,
     tank: Tank = DEFAULT_TANK,
     samples: int = 4,
     progress: TextIO | None = None,
-    pose_frames: np.ndarray | None = None,
 ) -> None:
-    """Render ``frames`` frames of ``fish`` swimming fish into ``out`` (a PNG when ``video``
-    is false, else an MP4). Everything random derives from ``seed``.
-
-    ``pose_frames`` (F, K, 9) radians, when given, is the motion instead of the procedural
-    swimmer (a captured or synthesised poses.csv): ``fish`` becomes K and the first ``frames``
-    of it are drawn."""
+    """Render ``frames`` frames of ``motion`` (None: an empty tank) into ``out`` (a PNG when
+    ``video`` is false, else an MP4 at the motion's frame rate, 30 fps for an empty tank).
+    The fish's looks and the gravel derive from ``seed``."""
     ctx = create_offscreen_context()
     try:
         scene = Scene(ctx, tank, seed=seed)
-        swimmer = None
-        recorded = iter(pose_frames) if pose_frames is not None else None
-        if pose_frames is not None:
-            fish = pose_frames.shape[1]
-            frames = min(frames, len(pose_frames))
-            scene.set_fish_looks(fish, seed=seed)
-        elif fish:
-            swimmer = Swimmer(fish, tank=tank, body_length=fish_length, fps=fps, seed=seed)
-            scene.set_fish_looks(fish, seed=seed)
-        lengths = swimmer.lengths if swimmer is not None else np.full(fish, fish_length)
+        if motion is not None and motion.n_fish:
+            scene.set_fish_looks(motion.n_fish, seed=seed)
+        else:
+            motion = None
         target = RenderTarget(ctx, size, samples=samples)
         view = camera_for(camera, size, tank)
 
         def frame() -> np.ndarray:
-            if recorded is not None:
-                poses = next(recorded)
-            else:
-                poses = swimmer.step() if swimmer is not None else None
-            scene.render(target, view, poses, lengths if poses is not None else None)
+            poses = motion.step() if motion is not None else None
+            scene.render(target, view, poses, motion.lengths if poses is not None else None)
             image = target.read_rgb()
             check_gl_error(ctx, "render")
             return image
@@ -76,6 +61,7 @@ def render_to_file(
         if not video:
             write_png(out, frame())
             return
+        fps = motion.fps if motion is not None else 30.0
         with video_writer(out, size, fps) as writer:
             bar = tqdm(range(frames), desc=f"render {out.name}", unit="frame", file=progress,
                        disable=progress is None, leave=False)
