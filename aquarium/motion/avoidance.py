@@ -34,6 +34,7 @@ import numpy as np
 from aquarium.body.skeleton import local_joints, to_world
 from aquarium.motion.body_clearance import HALF_WIDTH_BL, segment_distance
 from aquarium.motion.scheduler_database import SegmentDatabase, move_flip, move_segment
+from aquarium.motion.scheduler_tank import rotate_y
 
 ALL_PAIRS_MAX = 160
 MAX_NEIGHBOURS = 4
@@ -106,10 +107,9 @@ class Avoidance:
     def _placed(self, rows, origin, cos, sin, scale, flip):
         """World capsule ends (..., 3, 3) of packed ``rows`` (...) under placements given with
         a trailing axis of one (origin (..., 1, 3), the others (..., 1))."""
-        local = self.points[rows]
-        x, y, z = local[..., 0], local[..., 1], local[..., 2]
-        return origin + scale[..., None] * np.stack(
-            [cos * x + sin * z, flip * y, cos * z - sin * x], axis=-1)
+        placed = rotate_y(self.points[rows], cos, sin)
+        placed[..., 1] *= flip
+        return origin + scale[..., None] * placed
 
     def neighbours(self, fish: np.ndarray, where: Placements, positions: np.ndarray,
                    frame: int, max_step: float) -> np.ndarray:
