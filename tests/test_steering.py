@@ -43,3 +43,24 @@ def test_target_advances_only_within_the_radius():
         if last < 0:
             break
     assert last == -1
+
+
+def test_greedy_scores_the_end_point_as_the_paper_does():
+    from aquarium.motion.scheduler_tank import end_state
+    from aquarium.motion.steering import PlanRequest, Steering
+
+    s = Scheduler(GRAPH, 1, seed=6, start=START)
+    target = np.array([[0.3, 0.2, 0.1]])
+    state = s.database.move_end_state(s.moves)
+    request = PlanRequest(start=s.next_origin.copy(), heading=s.next_heading.copy(), state=state,
+                          target=target, scale=s.scale.copy(), lower=s.lower.copy(),
+                          upper=s.upper.copy(), stalled=np.zeros(1, dtype=bool))
+    plan = Steering(s.rule, 0.05, "greedy").plan(request)
+    moves = plan.moves[0]
+    real = np.isfinite(plan.score[0])
+    assert real.sum() >= 2
+    end, _ = end_state(s.database, np.repeat(request.start, real.sum(), 0),
+                       np.repeat(request.heading, real.sum()), moves[real],
+                       np.repeat(s.scale, real.sum()))
+    np.testing.assert_allclose(plan.score[0, real], np.linalg.norm(end - target, axis=1),
+                               atol=1e-12)

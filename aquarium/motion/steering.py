@@ -6,9 +6,7 @@ fish, plain arrays) and gets back a :class:`Plan`: candidate first moves with sc
 allowed by the tank rule. The scheduler takes the best-scored candidate that keeps clear of the
 other fish (:mod:`aquarium.motion.avoidance`). The planners read nothing else of the scheduler.
 
-- ``greedy``: the segment that brings G closest to the target anywhere along it (the paper's
-  "closest position"; measuring the whole segment, not only its end, keeps a fish from
-  circling a point it keeps overshooting), the earliest arrival winning when several arrive.
+- ``greedy``: the paper's baseline: the move whose end brings G closest to the target.
 - ``lookahead``: a beam search ``depth`` segments deep over the graph. A chain that passes
   within the radius at any of its frames scores the frame it arrives at; any other chain an
   estimated arrival time from its end, ``t + k max(d_xz / v + |bearing| / w, |d_y| / c)``
@@ -21,7 +19,9 @@ other fish (:mod:`aquarium.motion.avoidance`). The planners read nothing else of
   segment end. The estimate can be optimistic for a point close to the glass, where the tank
   rule leaves only a narrow approach: the deterministic search then repeats the same near
   miss, lap after lap. So a fish that has sought the same point for ``STALL_FRAMES`` frames
-  plans greedily until it gets there (closest approach along whole segments breaks the cycle).
+  plans by closest approach until it gets there: the move that brings G closest to the target
+  anywhere along it, the earliest arrival winning when several arrive (measuring the whole
+  segment, not only its end, breaks the cycle).
 """
 
 from __future__ import annotations
@@ -124,7 +124,7 @@ class Steering:
         width = self.rule.successors.shape[1]
         moves = np.full((len(stalled), width), -1, dtype=np.int64)
         score = np.full((len(stalled), width), np.inf)
-        for rows, planner in ((np.flatnonzero(stalled), self._greedy),
+        for rows, planner in ((np.flatnonzero(stalled), self._closest_approach),
                               (np.flatnonzero(~stalled), self._lookahead)):
             if len(rows):
                 part = planner(request.rows(rows))
@@ -153,6 +153,14 @@ class Steering:
         return d, t, valid, arrived, first, heading[:, None] + self.track_ry[segment], to_target
 
     def _greedy(self, req: PlanRequest) -> Plan:
+        return self._one_segment(req, along=False)
+
+    def _closest_approach(self, req: PlanRequest) -> Plan:
+        return self._one_segment(req, along=True)
+
+    def _one_segment(self, req: PlanRequest, along: bool) -> Plan:
+        """Score every allowed move by the distance from G to the target at its end
+        (``along`` false, the paper) or at its closest frame, arrivals first by time."""
         rule = self.rule
         options, ok = rule.options(req.lower, req.upper, req.scale, req.start, req.heading,
                                    req.state)
@@ -163,6 +171,10 @@ class Steering:
             req.target[rows], req.scale[rows], req.start[rows], req.heading[rows], move,
             np.zeros(len(rows)),
         )
+        if not along:
+            end = valid.sum(axis=1) - 1  # the last real frame
+            score = d[np.arange(len(d)), end].reshape(n, width)
+            return Plan(options, np.where(ok, score, np.inf))
         closest = np.where(valid, d, np.inf).min(axis=1)
         # Arriving beats not arriving, and earlier arrival beats later.
         score = np.where(arrived, -1e9 + first, closest).reshape(n, width)
