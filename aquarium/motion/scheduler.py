@@ -445,15 +445,15 @@ class Scheduler:
         self.next_origin[fish] = end
         self.next_heading[fish] = end_heading
 
-    def _choose(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
-        """Next move (n,) for ``fish`` (n,) at a segment end in ``speed_bin`` (n,)."""
+    def _choose(self, fish: np.ndarray, state: np.ndarray) -> np.ndarray:
+        """Next move (n,) for ``fish`` (n,) at a segment end in ``state`` (n,)."""
         chosen = np.full(len(fish), -1, dtype=np.int64)
         steered = self.queues.seeking[fish]
         if steered.any():
-            chosen[steered] = self._choose_steered(fish[steered], speed_bin[steered])
+            chosen[steered] = self._choose_steered(fish[steered], state[steered])
         free = np.flatnonzero(~steered)
         if len(free):
-            chosen[free] = self._choose_random(fish[free], speed_bin[free])
+            chosen[free] = self._choose_random(fish[free], state[free])
         return chosen
 
     def plan_request(self, fish: np.ndarray, state: np.ndarray) -> PlanRequest:
@@ -600,7 +600,7 @@ class Scheduler:
             chosen[rest] = self._choose_any(fish[rest], state[rest])
         return chosen
 
-    def _choose_any(self, fish: np.ndarray, speed_bin: np.ndarray) -> np.ndarray:
+    def _choose_any(self, fish: np.ndarray, state: np.ndarray) -> np.ndarray:
         """A uniform random allowed move (n,) of either kind, for fish whose preferred picks
         all failed (near the glass, where few moves are allowed).
 
@@ -611,18 +611,18 @@ class Scheduler:
         a recovery move (:meth:`_fallback`), which the rule guarantees.
         """
         db = self.database
-        n_moves = db.state_start[speed_bin + 1] - db.state_start[speed_bin]
+        n_moves = db.state_start[state + 1] - db.state_start[state]
         chosen = np.empty(len(fish), dtype=np.int64)
         small = n_moves <= SEARCH_MOVES
         if small.any():
             # Small bins' moves all lie in the first SEARCH_MOVES columns of the table.
-            options = self.successors[speed_bin[small], :SEARCH_MOVES]
+            options = self.successors[state[small], :SEARCH_MOVES]
             ok = self._candidates_allowed(fish[small], np.where(options >= 0, options, 0))
-            chosen[small] = self.pick_allowed(fish[small], speed_bin[small], options,
+            chosen[small] = self.pick_allowed(fish[small], state[small], options,
                                               ok & (options >= 0))
         big = np.flatnonzero(~small)
         if len(big):
-            f, b = fish[big], speed_bin[big]
+            f, b = fish[big], state[big]
             draw = (self._uniform(f, SEARCH_MOVES) * n_moves[big, None]).astype(np.int64)
             moves = self.successors[b[:, None], draw]
             ok = self._candidates_allowed(f, moves)
@@ -637,7 +637,7 @@ class Scheduler:
         return chosen
 
     def pick_allowed(
-        self, fish: np.ndarray, speed_bin: np.ndarray, options: np.ndarray, ok: np.ndarray
+        self, fish: np.ndarray, state: np.ndarray, options: np.ndarray, ok: np.ndarray
     ) -> np.ndarray:
         """A uniform random allowed option per row; rows with none fall back (see below)."""
         keys = np.where(ok, self._uniform(fish, ok.shape[1]), -1.0)
@@ -650,11 +650,11 @@ class Scheduler:
             chosen[has] = self._clearest(fish[has], ranked)
         stuck = np.flatnonzero(~ok.any(axis=1))
         if len(stuck):
-            chosen[stuck] = self._fallback(fish[stuck], speed_bin[stuck], options[stuck])
+            chosen[stuck] = self._fallback(fish[stuck], state[stuck], options[stuck])
         return chosen
 
     def _fallback(
-        self, fish: np.ndarray, speed_bin: np.ndarray, options: np.ndarray
+        self, fish: np.ndarray, state: np.ndarray, options: np.ndarray
     ) -> np.ndarray:
         """No option passes the table test (it is conservative, so a state recoverable by a
         narrow margin can get here). A fish that got here by the rule is in a recoverable state:
@@ -664,7 +664,7 @@ class Scheduler:
         ``fallbacks`` counts those."""
         chosen = recovery_move(
             self.paths, self.lower[fish], self.upper[fish], self.origin[fish],
-            self.heading[fish], speed_bin, self.scale[fish],
+            self.heading[fish], state, self.scale[fish],
         )
         self.recoveries += len(fish)
         lost = np.flatnonzero(chosen < 0)

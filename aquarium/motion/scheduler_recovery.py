@@ -470,7 +470,7 @@ def recovery_move(
     upper: np.ndarray,
     start: np.ndarray,
     heading: np.ndarray,
-    speed_bin: np.ndarray,
+    state: np.ndarray,
     scale: np.ndarray,
 ) -> np.ndarray:
     """The exact recoverability test, at the states' own headings (no sector widening).
@@ -478,7 +478,7 @@ def recovery_move(
     Parameters
     ----------
     lower, upper : (n, 3) corners of the allowed region for G (m).
-    start : (n, 3) G (m); heading : (n,) rad; speed_bin : (n,) int64 joint states (speed bin
+    start : (n, 3) G (m); heading : (n,) rad; state : (n,) int64 joint states (speed bin
         and pitch class, :mod:`aquarium.motion.graph`); scale : (n,) fish body
         length over the library's.
 
@@ -486,15 +486,15 @@ def recovery_move(
     inside [lower, upper] (taking it keeps the fish recoverable), -1 where none fits.
     """
     cos, sin = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
-    placed = rotate_y(paths.points[speed_bin], cos, sin)  # (n, P, M, 3)
-    pad = paths.pad[speed_bin]
+    placed = rotate_y(paths.points[state], cos, sin)  # (n, P, M, 3)
+    pad = paths.pad[state]
     s = scale[:, None, None, None]
     origin = start[:, None, None, :]
     fits = (
         (origin + s * (placed - pad) >= lower[:, None, None, :])
         & (origin + s * (placed + pad) <= upper[:, None, None, :])
     ).all(axis=(2, 3))
-    first = paths.first[speed_bin]  # (n, P)
+    first = paths.first[state]  # (n, P)
     fits &= first >= 0
     pick = first[np.arange(len(first)), fits.argmax(axis=1)]
     return np.where(fits.any(axis=1), pick, -1)
