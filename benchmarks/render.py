@@ -21,10 +21,10 @@ import time
 
 import numpy as np
 
-from aquarium.motion.swimmer import Swimmer
 from aquarium.render.cameras import OrbitCamera
 from aquarium.render.context import RenderTarget, check_gl_error, create_offscreen_context
 from aquarium.render.scene import Scene
+from aquarium.swimmer.swimmer import Swimmer
 
 SIZE = (1280, 720)
 CASES = {"empty": (0, 0.2), "1": (1, 0.2), "10": (10, 0.2), "100": (100, 0.2), "1000": (1000, 0.05)}

@@ -20,8 +20,8 @@ import time
 import numpy as np
 
 from aquarium.motion.segmentation import segment_track
-from aquarium.motion.swimmer import Swimmer
 from aquarium.pose import PoseTrack
+from aquarium.swimmer.swimmer import Swimmer
 from aquarium.tank import DEFAULT_TANK
 
 CASES = {"1": (1, 0.2), "100": (100, 0.2), "1000": (1000, 0.2), "1000_small": (1000, 0.05)}

@@ -9,9 +9,9 @@ import numpy as np
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.source import MotionSource, RecordedMotion, ScheduledMotion, SwimmerMotion
-from aquarium.motion.swimmer import Swimmer
 from aquarium.motion.synthetic_library import constructed_library
 from aquarium.pose import write_poses
+from aquarium.swimmer.swimmer import Swimmer
 
 
 def test_scheduled_motion_steps_its_scheduler():

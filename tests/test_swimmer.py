@@ -12,11 +12,11 @@ import pytest
 
 from aquarium.errors import AquariumError
 from aquarium.motion.segmentation import segment_track
-from aquarium.motion.swim_kinematics import head_recoil, tail_excursion, wave_bends
-from aquarium.motion.swim_steering import turn_clearance, turn_shape
-from aquarium.motion.swim_style import CARP
-from aquarium.motion.swimmer import Swimmer
 from aquarium.pose import PoseTrack, body_rotation, wrap_angle
+from aquarium.swimmer.swim_kinematics import head_recoil, tail_excursion, wave_bends
+from aquarium.swimmer.swim_steering import turn_clearance, turn_shape
+from aquarium.swimmer.swim_style import CARP
+from aquarium.swimmer.swimmer import Swimmer
 from aquarium.tank import DEFAULT_TANK, Tank
 
 FPS = 30.0

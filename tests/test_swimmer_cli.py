@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from aquarium.cli import main
-from aquarium.motion.swimmer import Swimmer
 from aquarium.pose import read_poses
+from aquarium.swimmer.swimmer import Swimmer
 from aquarium.tank import Tank
 
 

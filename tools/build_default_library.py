@@ -1,7 +1,7 @@
 """Build ``assets/default-library.json``, the library ``aquarium synth`` uses by default.
 
 A stand-in source of motion until a library extracted from video exists. One fish swims a
-seeded track with the procedural swimmer (:class:`aquarium.motion.swimmer.Swimmer`, carp
+seeded track with the procedural swimmer (:class:`aquarium.swimmer.swimmer.Swimmer`, carp
 beat-and-glide in the default tank), and the segmentation of paper 4.1
 (:func:`aquarium.motion.segmentation.segment_track`) cuts it into glides, accelerations and
 turns exactly as it would cut a captured track

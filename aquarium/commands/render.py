@@ -131,7 +131,7 @@ def _motion(args: argparse.Namespace, options: dict):
     from aquarium.motion.source import ScheduledMotion, SwimmerMotion
 
     if args.swimmer:
-        from aquarium.motion.swimmer import Swimmer
+        from aquarium.swimmer.swimmer import Swimmer
 
         return SwimmerMotion(Swimmer(options["fish"], body_length=options["fish_length"],
                                      fps=options["fps"], seed=options["seed"]))

@@ -1,6 +1,6 @@
 """``aquarium swim``: write a procedurally swum pose sequence as ``poses.csv``.
 
-The fish swim with :class:`aquarium.motion.swimmer.Swimmer` (carp beat-and-glide). One fish
+The fish swim with :class:`aquarium.swimmer.swimmer.Swimmer` (carp beat-and-glide). One fish
 gives one row per frame; several add a ``fish`` column, rows ordered by frame then fish. The
 same arguments give the same file.
 """
@@ -54,8 +54,8 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from aquarium.motion.swimmer import Swimmer
     from aquarium.pose import write_poses
+    from aquarium.swimmer.swimmer import Swimmer
     from aquarium.tank import Tank
 
     out = check_writable(args.out)

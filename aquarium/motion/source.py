@@ -13,7 +13,7 @@ import numpy as np
 
 from aquarium.errors import AquariumError
 from aquarium.motion.scheduler import Scheduler
-from aquarium.motion.swimmer import Swimmer
+from aquarium.swimmer.swimmer import Swimmer
 
 SINGLE_FRAME_FPS = 30.0
 

@@ -8,7 +8,7 @@ scheduler and steering can be exercised on a library with known glides, accelera
 right turns and depth changes, every turn able to follow itself.
 
 :func:`swum_library` is real segmented motion: the procedural swimmer
-(:class:`aquarium.motion.swimmer.Swimmer`) swims a seeded track and the segmentation of paper 4.1
+(:class:`aquarium.swimmer.swimmer.Swimmer`) swims a seeded track and the segmentation of paper 4.1
 (:func:`aquarium.motion.segmentation.segment_track`) cuts it, exactly as a captured track would
 be. Its segments look like captured ones: turns begin slow and end fast, glides the reverse, and
 most change depth a little.
@@ -158,7 +158,7 @@ def swum_library(
     n_speed_bins : equal-width speed bins of the library (as ``aquarium segment``).
     """
     # Imported here: the swimmer is only needed to build this library.
-    from aquarium.motion.swimmer import Swimmer
+    from aquarium.swimmer.swimmer import Swimmer
 
     swimmer = Swimmer(1, tank=tank, body_length=body_length_m, fps=fps, seed=seed)
     poses = swimmer.run(n_frames)[:, 0]  # (n_frames, 9)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aquarium.motion.swim_steering import wall_ahead
+from aquarium.swimmer.swim_steering import wall_ahead
 
 JITTER = 0.6
 """Each fish lies in the middle ``JITTER`` of its cell along every axis: fish are at least

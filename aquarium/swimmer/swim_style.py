@@ -17,7 +17,7 @@ Range = tuple[float, float]
 
 @dataclass(frozen=True)
 class SwimStyle:
-    """Parameters of :class:`aquarium.motion.swimmer.Swimmer`. Angles in degrees, times in s."""
+    """Parameters of :class:`aquarium.swimmer.swimmer.Swimmer`. Angles in degrees, times in s."""
 
     # -- the body wave ------------------------------------------------------------------------
     fish_frequency_hz: Range = (1.1, 1.9)

@@ -6,7 +6,7 @@ for the video extractor, so it follows what filmed carp do rather than a sine wa
 - Bursts of tail beats: a carangiform wave travels head to tail through the bends a0..a3 with its
   amplitude growing towards the tail. Thrust balances quadratic drag at the speed
   ``U = f * A / St``, where ``A`` is the tail tip's peak-to-peak excursion computed from the bend
-  kinematics (:mod:`aquarium.motion.swim_kinematics`), so steady swimming keeps its Strouhal
+  kinematics (:mod:`aquarium.swimmer.swim_kinematics`), so steady swimming keeps its Strouhal
   number. The head yaws a little against the tail (recoil).
 - Glides: the wave fades out into the basic posture of paper 4.1.1 (every bend within 4 degrees,
   then exactly zero, with no flicker in and out at the edges) and the speed decays under drag,
@@ -19,9 +19,9 @@ for the video extractor, so it follows what filmed carp do rather than a sine wa
   turning inside it, and the burst after that glide turns by just what frees the way ahead
   (along the wall, or now and then a little further into open water); only a wall dead ahead
   with no room to either side forces a U-turn. A fish about to leave its box within a short
-  look-ahead turns there and then (:mod:`aquarium.motion.swim_steering`); positions are never
+  look-ahead turns there and then (:mod:`aquarium.swimmer.swim_steering`); positions are never
   clamped.
-- Start: spread over the tank and apart (:mod:`aquarium.motion.swim_start`), facing open water,
+- Start: spread over the tank and apart (:mod:`aquarium.swimmer.swim_start`), facing open water,
   about half of them mid-burst, so that the school does not beat in step.
 
 All state is arrays over fish; :meth:`Swimmer.step` has no Python loop over fish.
@@ -34,15 +34,16 @@ import math
 import numpy as np
 
 from aquarium.errors import AquariumError
-from aquarium.motion.swim_kinematics import (
+from aquarium.pose import A0, A3, GX, GZ, RY, RZ, wrap_angle
+from aquarium.swimmer.swim_kinematics import (
     head_recoil,
     joint_lag_for_wavelength,
     tail_excursion,
     wave_bends,
     wave_phasors,
 )
-from aquarium.motion.swim_start import open_headings, spread_positions
-from aquarium.motion.swim_steering import (
+from aquarium.swimmer.swim_start import open_headings, spread_positions
+from aquarium.swimmer.swim_steering import (
     heading_towards,
     pitch_for_depth,
     raised_cosine_heading,
@@ -50,8 +51,7 @@ from aquarium.motion.swim_steering import (
     turn_shape,
     wall_ahead,
 )
-from aquarium.motion.swim_style import CARP, SwimStyle
-from aquarium.pose import A0, A3, GX, GZ, RY, RZ, wrap_angle
+from aquarium.swimmer.swim_style import CARP, SwimStyle
 from aquarium.tank import DEFAULT_TANK, Tank
 
 LENGTH_VARIATION = 0.10
