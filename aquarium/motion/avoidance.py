@@ -16,11 +16,12 @@ overlap (:mod:`aquarium.motion.body_clearance` measures the centrelines themselv
 capsules whose bounding spheres keep clear need no exact distance (the spheres' gap is a lower
 bound of theirs), which leaves the exact test to the few pairs that come close.
 
-Neighbours: every other fish when there are at most ``ALL_PAIRS_MAX``; beyond, the fish in the
-27 grid cells around the chooser (cells as large as the farthest two plans can bring two fish
-together), at most ``MAX_NEIGHBOURS``, the chooser's own cell first, and fewer when many fish
-choose at once (``PAIR_BUDGET``): in crowds of thousands, far denser than bodies can keep
-apart, avoidance thins out instead of costing more than the rest of the frame. The grid is
+Neighbours: every other fish up to ``NEAREST``, else the ``NEAREST`` nearest ones now (a plan
+is a second or two long, far fish cannot be met), up to ``ALL_PAIRS_MAX`` fish; beyond, the
+fish in the 27 grid cells around the chooser (cells as large as the farthest two plans can
+bring two fish together), at most ``MAX_NEIGHBOURS``, the chooser's own cell first, and fewer
+when many fish choose at once (``PAIR_BUDGET``): in crowds of thousands, far denser than bodies
+can keep apart, avoidance thins out instead of costing more than the rest of the frame. The grid is
 rebuilt every ``GRID_EVERY`` frames; cells are grown by the distance fish can swim in that
 time.
 """
@@ -41,6 +42,8 @@ MAX_NEIGHBOURS = 4
 # Chooser-neighbour pairs tested per call at most: with many choosers at once (thousands of
 # fish) each gets fewer neighbours, the nearest cells first, down to none (see neighbours).
 PAIR_BUDGET = 1200
+# Neighbours a chooser tests at most (the nearest ones now, in a tank of up to ALL_PAIRS_MAX).
+NEAREST = 12
 GRID_EVERY = 8
 # Longest stretch of a candidate tested (frames): the longest segments of the libraries here
 # are 50 frames, so a whole candidate is tested.
@@ -116,10 +119,15 @@ class Avoidance:
         """(n, M) int64 neighbours of ``fish`` (n,) (-1 padding), never the fish itself; at most
         ``PAIR_BUDGET`` pairs in all (M may be 0)."""
         k = len(where.row)
-        cap = PAIR_BUDGET // max(len(fish), 1)
-        if k <= ALL_PAIRS_MAX and k - 1 <= cap:
+        cap = min(PAIR_BUDGET // max(len(fish), 1), NEAREST)
+        if k - 1 <= cap:
             others = np.broadcast_to(np.arange(k), (len(fish), k))
             return np.where(others == fish[:, None], -1, others)
+        if k <= ALL_PAIRS_MAX:
+            # The nearest ``cap`` fish now: the ones a plan of a second or so can meet.
+            d = np.linalg.norm(positions[fish][:, None] - positions[None], axis=-1)
+            d[np.arange(len(fish)), fish] = np.inf
+            return np.argpartition(d, cap - 1, axis=1)[:, :cap]
         if self._grid is None or frame - self._grid_frame >= GRID_EVERY or \
                 self._grid[0] != k:
             self._build_grid(where, positions, frame, max_step)
