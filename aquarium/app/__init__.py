@@ -1,0 +1,1 @@
+"""The aquarium window: input events, the ImGui renderer and input, recording."""
