@@ -7,6 +7,8 @@ NORMAL = "in_normal"  # vec3, unit
 UV = "in_uv"  # vec2
 COLOUR = "in_colour"  # vec4 (markers: per instance)
 OFFSET = "in_offset"  # vec3 per instance (marker cube centre, metres)
+# Dear ImGui's vertices (shaders/imgui.vert) use POSITION as vec2 display pixels, UV, and
+# COLOUR as 4 normalised unsigned bytes.
 
 # The fish, over the rows of its ring frames (aquarium.render.fish_geometry). Bodies
 # (aquarium.body.SeparableBody): per vertex the first of its 4 rings, the factors along u and
