@@ -145,6 +145,28 @@ def test_translucent_colours_blend_over_the_panel(ui, target):
     assert np.abs(box(image, (120, 100), (160, 140)) - expected).max() <= 1.0
 
 
+def test_draw_lists_larger_than_the_first_buffers_are_drawn_whole(ui, target):
+    # 40 x 30 cells of 4 vertices and 6 indices each: 4800 vertices (96 kB), past the renderer's
+    # first 64 kB vertex buffer, in one draw list.
+    lo, cell = (60, 50), 4
+
+    def checker(draw_list):
+        for row in range(30):
+            for col in range(40):
+                colour = (1, 1, 0, 1) if (row + col) % 2 else (0, 1, 1, 1)
+                x, y = lo[0] + col * cell, lo[1] + row * cell
+                draw_list.add_rect_filled((x, y), (x + cell, y + cell), u32(colour))
+
+    data = panel_frame(content=checker)
+    assert data.total_vtx_count * imgui.VERTEX_SIZE > 64 * 1024
+    image = draw(ui, target, data)
+    for row in range(30):
+        for col in range(40):
+            expected = (255, 255, 0) if (row + col) % 2 else (0, 255, 255)
+            x, y = lo[0] + col * cell, lo[1] + row * cell
+            assert (box(image, (x, y), (x + cell, y + cell)) == expected).all()
+
+
 def test_ids_and_depth_are_not_written(ui, target, ctx):
     target.clear(CLEAR)
     marker = np.full(SIZE[::-1], 7, dtype=np.int32)

@@ -59,9 +59,9 @@ class _StreamBuffer:
     def fill(self, address: int, nbytes: int) -> None:
         """Replace the contents with ``nbytes`` bytes at ``address`` (ImGui's own memory)."""
         if nbytes > self.buffer.size:
+            size = max(nbytes, 2 * self.buffer.size)
             self.buffer.release()
-            self.buffer = self.ctx.buffer(reserve=max(nbytes, 2 * self.buffer.size),
-                                          dynamic=True)
+            self.buffer = self.ctx.buffer(reserve=size, dynamic=True)
             self.generation += 1
         else:
             # A fresh store, so the write never waits for a draw still reading the old one.
