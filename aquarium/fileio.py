@@ -31,13 +31,17 @@ def _umask() -> int:
 
 
 @contextlib.contextmanager
-def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
-    """Yield a temporary path beside ``path``; rename it onto ``path`` only on success.
+def atomic_path(path: str | os.PathLike, *, overwrite: bool = True) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; move it onto ``path`` only on success.
 
     The temporary name keeps the suffix of ``path`` so that writers choosing a format by
-    extension (OpenCV, imageio) still see it.
+    extension (OpenCV, imageio) still see it. With ``overwrite=False`` an existing ``path`` is
+    never replaced, even one that appears while the block runs: the finished file is linked
+    to ``path`` only if that name is still free, else :class:`FileExistsError`.
     """
     path = check_writable(path)
+    if not overwrite and path.exists():
+        raise FileExistsError(f"{path}: already exists")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=path.suffix, dir=path.parent)
     os.close(fd)
     tmp_path = Path(tmp)
@@ -45,7 +49,10 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     os.chmod(tmp_path, 0o666 & ~_umask())
     try:
         yield tmp_path
-        os.replace(tmp_path, path)
+        if overwrite:
+            os.replace(tmp_path, path)
+        else:
+            os.link(tmp_path, path)  # fails if the name was taken meanwhile
     finally:
         tmp_path.unlink(missing_ok=True)
 

@@ -21,12 +21,15 @@ from aquarium.errors import AquariumError
 from aquarium.fileio import atomic_path
 
 
-def write_png(path: str | os.PathLike, rgb: np.ndarray) -> None:
-    """Write ``rgb`` (H, W, 3) uint8, top row first, as a PNG at ``path`` (atomically)."""
+def write_png(path: str | os.PathLike, rgb: np.ndarray, *, overwrite: bool = True) -> None:
+    """Write ``rgb`` (H, W, 3) uint8, top row first, as a PNG at ``path`` (atomically).
+
+    With ``overwrite=False`` an existing file is never replaced (:class:`FileExistsError`).
+    """
     rgb = np.asarray(rgb)
     if rgb.dtype != np.uint8 or rgb.ndim != 3 or rgb.shape[2] != 3:
         raise ValueError(f"expected an (H, W, 3) uint8 image, got {rgb.shape} {rgb.dtype}")
-    with atomic_path(path) as tmp:
+    with atomic_path(path, overwrite=overwrite) as tmp:
         ok, encoded = cv2.imencode(".png", np.ascontiguousarray(rgb[..., ::-1]))
         if not ok:
             raise AquariumError(f"{path}: the PNG encoder failed")
