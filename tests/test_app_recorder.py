@@ -163,6 +163,18 @@ def test_an_encoder_failure_is_raised_on_the_gl_thread_and_leaves_no_file(ctx, t
     assert list(tmp_path.iterdir()) == []
 
 
+def test_frames_fall_due_at_the_video_rate_whatever_the_window_rate(ctx, target, tmp_path):
+    recorder = VideoRecorder(ctx, SIZE, tmp_path / "paced.mp4", FPS)
+    window_fps, seconds = 144.0, 1.0  # a window drawing faster than the video
+    for frame in range(int(window_fps * seconds)):
+        if recorder.frame_due(frame / window_fps):
+            recorder.capture(target.framebuffer)
+    recorder.stop()
+    # Video frame k shows time k / FPS: frames 0..29 fall within [0, 1) s.
+    assert recorder.frames_written == int(FPS * seconds)
+    assert len(read_video(tmp_path / "paced.mp4")) == int(FPS * seconds)
+
+
 def test_a_framebuffer_of_another_size_is_refused(ctx, tmp_path):
     other = RenderTarget(ctx, (SIZE[0] + 2, SIZE[1]))
     recorder = VideoRecorder(ctx, SIZE, tmp_path / "v.mp4", FPS)

@@ -3,14 +3,20 @@
 :class:`VideoRecorder` keeps the frame's own cost to a read into GPU memory. ``capture``
 asks GL to copy the framebuffer into one of a small ring of ``ctx.buffer`` s (a pixel pack
 buffer: on a GPU the copy runs without stalling the frame); the buffer is read out on the next
-``capture``, one frame later, when the copy is done, and its bytes go to a writer thread that
+``capture``, one frame later, when the copy is done, into a reused host array that goes to
+a writer thread that
 flips the rows (GL's are bottom-up), drops alpha and feeds
 :func:`aquarium.render.capture.video_writer` (H.264, written to a temporary file that is
-renamed into place when the video is complete). Only bytes cross threads: every GL call stays
-on the thread that owns the context.
+renamed into place when the video is complete). Only host arrays cross threads: every GL call
+stays on the thread that owns the context.
 
-Frames are never dropped. The queue to the writer is bounded (``queue_frames``); when the
-encoder falls behind, ``capture`` waits for it, so the video holds every captured frame at
+The app captures at the video's rate, not at the window's: :meth:`VideoRecorder.frame_due`
+says whether the clock the caller goes by (wall or simulation time) has reached the next
+video frame, so a window drawing 60 or 300 frames a second still gives a video that plays in
+real time, and the encoder (libx264's ``veryfast`` preset) has less to do.
+
+Frames are never dropped. What may wait for the encoder is bounded (``queue_frames``); when
+the encoder falls behind, ``capture`` waits for it, so the video holds every captured frame at
 its rate and the window slows down instead. Those waits are counted (``stalls``,
 ``stall_seconds``) for the panel to report.
 """
@@ -36,6 +42,7 @@ from aquarium.render.capture import video_writer, write_png
 
 _STOP = object()  # tells the writer thread that no more frames come
 _POLL_S = 0.1  # how often a waiting capture checks that the writer is still alive
+LIVE_PRESET = "veryfast"  # libx264: fast enough to keep up with 720p at 30 fps beside the app
 
 
 class VideoRecorder:
@@ -48,8 +55,10 @@ class VideoRecorder:
     path : the .mp4 to write; it appears only when :meth:`stop` has completed it.
     fps : the video's frame rate.
     ring : pixel buffers in the GL ring (2 is enough for a one-frame delay).
-    queue_frames : frames (4 bytes a pixel each) that may wait for the encoder.
+    queue_frames : frames that may wait for the encoder, each a reused
+        (height, width, 4) uint8 array.
     prefer_h264 : H.264 when imageio-ffmpeg is available, else MPEG-4 part 2.
+    preset : libx264's speed preset.
     """
 
     def __init__(
@@ -59,9 +68,10 @@ class VideoRecorder:
         path: str | os.PathLike,
         fps: float,
         *,
-        ring: int = 3,
+        ring: int = 2,
         queue_frames: int = 8,
         prefer_h264: bool = True,
+        preset: str = LIVE_PRESET,
     ):
         width, height = int(size[0]), int(size[1])
         if width <= 0 or height <= 0:
@@ -77,14 +87,19 @@ class VideoRecorder:
         self.stalls = 0
         self.stall_seconds = 0.0
         self.codec: str | None = None
-        self._frame_bytes = width * height * 4
-        self._free = [ctx.buffer(reserve=self._frame_bytes) for _ in range(max(2, ring))]
+        self._free = [ctx.buffer(reserve=width * height * 4) for _ in range(max(2, ring))]
         self._in_flight: collections.deque[moderngl.Buffer] = collections.deque()
-        self._queue: queue.Queue = queue.Queue(maxsize=max(1, queue_frames))
+        # Host copies go round: main thread fills one from a GL buffer, the writer encodes it
+        # and hands it back. Reusing them spares a 4-bytes-a-pixel allocation every frame, and
+        # their number bounds what may wait for the encoder.
+        self._spare: queue.Queue[np.ndarray] = queue.Queue()
+        for _ in range(max(1, queue_frames)):
+            self._spare.put(np.empty((height, width, 4), dtype=np.uint8))
+        self._filled: queue.Queue = queue.Queue()
         self._error: BaseException | None = None
         self._stopped = False
         self._thread = threading.Thread(
-            target=self._write_all, args=(prefer_h264,), name="video-writer", daemon=True
+            target=self._write_all, args=(prefer_h264, preset), name="video-writer", daemon=True
         )
         self._thread.start()
         # A daemon thread, so a forgotten recorder cannot hang the interpreter's exit; at exit
@@ -101,6 +116,11 @@ class VideoRecorder:
         """Frames captured but not yet written."""
         return self.frames_captured - self.frames_written
 
+    def frame_due(self, seconds: float) -> bool:
+        """Whether a frame at ``seconds`` since the recording began (on the caller's clock)
+        is the next frame of the video: the video's frame k shows time k / fps."""
+        return seconds * self.fps >= self.frames_captured
+
     def capture(self, framebuffer: moderngl.Framebuffer) -> None:
         """Take this frame of ``framebuffer`` (colour attachment 0, single-sampled, of
         :attr:`size`). The previous frame's pixels are handed to the writer now."""
@@ -110,7 +130,7 @@ class VideoRecorder:
         if tuple(framebuffer.size) != self.size:
             raise ValueError(f"framebuffer is {framebuffer.size[0]}x{framebuffer.size[1]}, "
                              f"the video {self.size[0]}x{self.size[1]}")
-        while self._in_flight:  # read last frame's copy (done by now) before queuing this one
+        while self._in_flight:  # last frame's copy is done by now: hand it over first
             self._hand_over(self._in_flight.popleft())
         buffer = self._free.pop()
         framebuffer.read_into(buffer, viewport=(0, 0, *self.size), components=4, alignment=1)
@@ -129,24 +149,26 @@ class VideoRecorder:
             finally:
                 self._finish_writer()
                 atexit.unregister(self._finish_writer)
-                for buffer in self._free:
+                for buffer in (*self._free, *self._in_flight):
                     buffer.release()
                 self._free.clear()
+                self._in_flight.clear()
         self._raise_writer_error()
         return self.path
 
     # -- main thread -----------------------------------------------------------------------
 
     def _hand_over(self, buffer: moderngl.Buffer) -> None:
-        data = buffer.read()
+        pixels = self._take_spare()
+        buffer.read_into(pixels)
         self._free.append(buffer)
-        self._put(data)
+        self._filled.put(pixels)
 
-    def _put(self, item) -> None:
+    def _take_spare(self) -> np.ndarray:
+        """A free host array; waits (a stall) while all of them wait for the encoder."""
         try:
-            self._queue.put_nowait(item)
-            return
-        except queue.Full:
+            return self._spare.get_nowait()
+        except queue.Empty:
             pass
         self.stalls += 1
         start = time.perf_counter()
@@ -154,17 +176,15 @@ class VideoRecorder:
             while True:
                 self._raise_writer_error()
                 try:
-                    self._queue.put(item, timeout=_POLL_S)
-                    return
-                except queue.Full:
+                    return self._spare.get(timeout=_POLL_S)
+                except queue.Empty:
                     continue
         finally:
             self.stall_seconds += time.perf_counter() - start
 
     def _finish_writer(self) -> None:
         if self._thread.is_alive():
-            if self._error is None:
-                self._put(_STOP)
+            self._filled.put(_STOP)
             self._thread.join()
 
     def _raise_writer_error(self) -> None:
@@ -176,15 +196,15 @@ class VideoRecorder:
 
     # -- writer thread ---------------------------------------------------------------------
 
-    def _write_all(self, prefer_h264: bool) -> None:
-        width, height = self.size
+    def _write_all(self, prefer_h264: bool, preset: str) -> None:
         try:
-            with video_writer(self.path, self.size, self.fps, prefer_h264=prefer_h264) as out:
+            with video_writer(self.path, self.size, self.fps, prefer_h264=prefer_h264,
+                              preset=preset) as out:
                 self.codec = out.codec
-                while (item := self._queue.get()) is not _STOP:
-                    rgba = np.frombuffer(item, dtype=np.uint8).reshape(height, width, 4)
-                    out.write(rgba[::-1, :, :3])  # rows top first; the writer copies once
+                while (pixels := self._filled.get()) is not _STOP:
+                    out.write(pixels[::-1, :, :3])  # rows top first; the writer copies once
                     self.frames_written += 1
+                    self._spare.put(pixels)
         except BaseException as err:  # handed to the GL thread, which raises it
             self._error = err
 

@@ -53,7 +53,7 @@ class _FfmpegH264:
 
     codec = "h264"
 
-    def __init__(self, path: Path, size: tuple[int, int], fps: float):
+    def __init__(self, path: Path, size: tuple[int, int], fps: float, preset: str):
         import imageio_ffmpeg
 
         w, h = size
@@ -70,7 +70,7 @@ class _FfmpegH264:
             bitrate=None,
             macro_block_size=1,
             ffmpeg_log_level="error",
-            output_params=["-crf", "18", "-preset", "fast", "-map_metadata", "-1",
+            output_params=["-crf", "18", "-preset", preset, "-map_metadata", "-1",
                            "-fflags", "+bitexact", "-flags:v", "+bitexact", "-f", "mp4"],
         )
         self._writer.send(None)
@@ -87,7 +87,7 @@ class _OpenCvMpeg4:
 
     codec = "mp4v"
 
-    def __init__(self, path: Path, size: tuple[int, int], fps: float):
+    def __init__(self, path: Path, size: tuple[int, int], fps: float, preset: str):
         self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
         if not self._writer.isOpened():
             raise AquariumError(f"{path}: OpenCV cannot open an mp4v video for writing")
@@ -101,16 +101,23 @@ class _OpenCvMpeg4:
 
 @contextlib.contextmanager
 def video_writer(
-    path: str | os.PathLike, size: tuple[int, int], fps: float, *, prefer_h264: bool = True
+    path: str | os.PathLike,
+    size: tuple[int, int],
+    fps: float,
+    *,
+    prefer_h264: bool = True,
+    preset: str = "fast",
 ) -> Iterator:
     """Open an MP4 at ``path`` for frames of ``size`` (width, height) at ``fps``.
 
     Yields an object with ``write(rgb (H, W, 3) uint8)`` and ``codec``. The file appears at
-    ``path`` only if the block finishes without an exception.
+    ``path`` only if the block finishes without an exception. ``preset`` is libx264's speed
+    preset: a faster one (``"veryfast"``) suits live recording, where the encoder must keep
+    up with the frames; the MPEG-4 fallback ignores it.
     """
     with atomic_path(path) as tmp:
         backend = _FfmpegH264 if prefer_h264 and h264_available() else _OpenCvMpeg4
-        writer = backend(tmp, (int(size[0]), int(size[1])), float(fps))
+        writer = backend(tmp, (int(size[0]), int(size[1])), float(fps), preset)
         try:
             yield writer
         finally:
