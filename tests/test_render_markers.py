@@ -110,3 +110,39 @@ def test_spheres_outside_the_frustum_are_not_visible():
     centres = np.array([camera.target, camera.position + 0.001, camera.position - 100.0])
     visible = camera.spheres_visible(centres, np.array([0.1, 0.0001, 0.1]))
     assert visible.tolist() == [True, False, False]
+
+
+def test_grid_lines_are_drawn_only_near_their_segments(ctx, scene):
+    camera = CAMERAS["top"]()
+    segments = np.array([[[-0.2, 0.2, -0.1], [0.2, 0.2, -0.1]],
+                         [[0.05, 0.2, -0.15], [0.05, 0.2, 0.15]]])
+    changed = marker_pixels(ctx, scene, camera,
+                            lambda m: m.draw_lines(segments, (1.0, 1.0, 1.0, 0.5)))
+    for a, b in segments:
+        for t in np.linspace(0.05, 0.95, 10):
+            col, row = camera.project(a + t * (b - a))
+            assert changed[int(row) - 1 : int(row) + 2, int(col) - 1 : int(col) + 2].any()
+    # Separate segments, not a strip: nothing is drawn on the chord joining them.
+    col, row = camera.project((segments[0, 1] + segments[1, 0]) / 2)
+    assert not changed[int(row) - 2 : int(row) + 3, int(col) - 2 : int(col) + 3].any()
+
+
+@pytest.mark.parametrize("name", CAMERAS)
+def test_the_ray_through_a_pixel_projects_back_onto_it(name):
+    camera = CAMERAS[name]()
+    for pixel in ((13.25, 7.5), (200.0, 150.0), (391.0, 288.75)):
+        origin, direction = camera.ray(pixel)
+        assert np.linalg.norm(direction) == pytest.approx(1.0)
+        for distance in (0.3, 1.1):
+            np.testing.assert_allclose(camera.project(origin + distance * direction), pixel,
+                                       atol=1e-6)
+        # The ray points into the view: farther along it is deeper.
+        assert camera.view_depth(origin + direction) > camera.view_depth(origin)
+
+
+def test_the_top_ray_falls_straight_down_through_the_view_mapping():
+    view = OrthoView("top", (400, 300), (0.0, 0.0), 800.0)
+    origin, direction = OrthoCamera(view).ray((250.0, 90.0))
+    np.testing.assert_allclose(direction, [0.0, -1.0, 0.0], atol=1e-12)
+    # col 250 of 400 at 800 px/m: x = 50 / 800; row 90 of 300: z = -60 / 800.
+    np.testing.assert_allclose(origin[[0, 2]], [50 / 800, -60 / 800], atol=1e-12)

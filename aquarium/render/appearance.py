@@ -105,6 +105,27 @@ class FishAppearance:
     def n_fish(self) -> int:
         return len(self.layer)
 
+    def take(self, indices: np.ndarray) -> FishAppearance:
+        """The looks of fish ``indices`` (M,) of this set, in that order (patterns shared):
+        a window that adds and removes fish keeps each fish's looks."""
+        indices = np.asarray(indices, dtype=np.int64)
+        return FishAppearance(
+            patterns=self.patterns, layer=self.layer[indices], mirror=self.mirror[indices],
+            tint=self.tint[indices], fin=self.fin[indices], specular=self.specular[indices],
+            shininess=self.shininess[indices], variety=self.variety[indices],
+        )
+
+    def highlighted(self, index: int, gain: float) -> FishAppearance:
+        """A copy with fish ``index``'s colours multiplied by ``gain`` (the selected fish)."""
+        tint = self.tint.copy()
+        tint[index] = np.minimum(tint[index] * gain, 4.0)
+        fin = self.fin.copy()
+        fin[index, :3] = np.minimum(fin[index, :3] * gain, 1.0)
+        return FishAppearance(
+            patterns=self.patterns, layer=self.layer, mirror=self.mirror, tint=tint, fin=fin,
+            specular=self.specular, shininess=self.shininess, variety=self.variety,
+        )
+
     def info_rows(self) -> np.ndarray:
         """(K, 3, 4) float32 per-fish texels: (layer, mirror, specular, shininess),
         (fin rgba), (tint rgb, 0)."""

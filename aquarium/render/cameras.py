@@ -79,6 +79,18 @@ class Camera:
         w, h = self.size
         return np.stack([(ndc[..., 0] + 1) / 2 * w, (1 - ndc[..., 1]) / 2 * h], axis=-1)
 
+    def ray(self, pixel: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+        """The world ray through image point ``pixel`` (col, row), the inverse of
+        :meth:`project`: origin (3,) on the near plane and unit direction (3,), metres."""
+        w, h = self.size
+        ndc_x = 2 * pixel[0] / w - 1
+        ndc_y = 1 - 2 * pixel[1] / h
+        inverse = np.linalg.inv(self.view_projection)
+        near, far = (inverse @ np.array([ndc_x, ndc_y, z, 1.0]) for z in (-1.0, 1.0))
+        near, far = near[:3] / near[3], far[:3] / far[3]
+        direction = far - near
+        return near, direction / np.linalg.norm(direction)
+
     def view_depth(self, points: np.ndarray) -> np.ndarray:
         """(...,) metres from the camera's plane to world points (..., 3) along the view
         direction (larger is farther)."""

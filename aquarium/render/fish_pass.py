@@ -192,10 +192,26 @@ class FishPass:
         self.capacity = capacity
 
     def set_appearance(self, appearance: FishAppearance) -> None:
-        """Upload the looks of ``appearance.n_fish`` fish (done once, not per frame)."""
+        """Upload the looks of ``appearance.n_fish`` fish (not per frame). Patterns already
+        uploaded (the same array, as :meth:`FishAppearance.take` shares it) are kept, so a
+        change of fish count or a highlight only rewrites the per-fish rows."""
         self._ensure_capacity(appearance.n_fish)
+        same_patterns = (self.appearance is not None
+                         and appearance.patterns is self.appearance.patterns)
         self.appearance = appearance
-        patterns = appearance.patterns
+        if not same_patterns:
+            self._upload_patterns(appearance.patterns)
+        # One instance row per fish; a frame's instance lists are rows of it, in draw order.
+        info = appearance.info_rows()  # (K, 3, 4)
+        looks = np.zeros((appearance.n_fish, INSTANCE_WIDTH), dtype=np.float32)
+        looks[:, 0] = np.arange(appearance.n_fish, dtype=np.int32).view(np.float32)
+        looks[:, 1:5] = info[:, 0]
+        looks[:, 5:9] = info[:, 1]
+        looks[:, 9:12] = info[:, 2, :3]
+        self._looks = looks
+
+    def _upload_patterns(self, patterns: np.ndarray) -> None:
+        """The skin patterns (P, H, W, 3) uint8 as a mipmapped texture array."""
         if self.patterns is not None:
             self.patterns.release()
         p, h, w, _ = patterns.shape
@@ -207,14 +223,6 @@ class FishPass:
         # 12 % of the frame with 100 fish, and the patterns are soft enough that the seams
         # between levels do not show.
         self.patterns.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
-        # One instance row per fish; a frame's instance lists are rows of it, in draw order.
-        info = appearance.info_rows()  # (K, 3, 4)
-        looks = np.zeros((appearance.n_fish, INSTANCE_WIDTH), dtype=np.float32)
-        looks[:, 0] = np.arange(appearance.n_fish, dtype=np.int32).view(np.float32)
-        looks[:, 1:5] = info[:, 0]
-        looks[:, 5:9] = info[:, 1]
-        looks[:, 9:12] = info[:, 2, :3]
-        self._looks = looks
 
     # -- per frame ------------------------------------------------------------------------
 

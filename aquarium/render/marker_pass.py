@@ -91,6 +91,15 @@ class MarkerPass:
 
     def draw_polyline(self, points: np.ndarray, colour: tuple[float, float, float, float]) -> None:
         """A line strip through ``points`` (P, 3) m, in ``colour`` rgba 0..1, tinted by water."""
+        self._draw_lines(points, colour, moderngl.LINE_STRIP, blend=False)
+
+    def draw_lines(self, segments: np.ndarray, colour: tuple[float, float, float, float]) -> None:
+        """Separate line segments (L, 2, 3) m in one draw, ``colour`` rgba 0..1 blended (a
+        faint grid), tinted by water."""
+        self._draw_lines(segments, colour, moderngl.LINES, blend=True)
+
+    def _draw_lines(self, points: np.ndarray, colour: tuple[float, float, float, float],
+                    mode: int, blend: bool) -> None:
         points = np.asarray(points, dtype=np.float32).reshape(-1, 3)
         if len(points) < 2:
             return
@@ -101,10 +110,15 @@ class MarkerPass:
             )
             self._line_generation = self._points.generation
         self.ctx.enable(moderngl.DEPTH_TEST)
+        if blend:
+            self.ctx.enable(moderngl.BLEND)
+            self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         self.lines["u_colour"] = tuple(float(c) for c in colour)
         self.lines["u_through_water"] = True
         self.lines["u_depth_bias"] = 0.0
-        self._line_vao.render(moderngl.LINE_STRIP, vertices=len(points))
+        self._line_vao.render(mode, vertices=len(points))
+        if blend:
+            self.ctx.disable(moderngl.BLEND)
 
     def release(self) -> None:
         for obj in (self._cube_vao, self._line_vao, self._cube, self._instances.buffer,

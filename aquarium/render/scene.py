@@ -8,7 +8,7 @@ After :meth:`Scene.render` the frame block stays bound, so markers can be drawn 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import moderngl
 import numpy as np
@@ -64,6 +64,7 @@ class Scene:
         ctx.cull_face = "back"
         self.tank = tank
         self.lighting = lighting or Lighting()
+        self._lighting_with_fog = self.lighting
         self.frame_block = ctx.buffer(reserve=FRAME.dtype.itemsize, dynamic=True)
         self.tank_pass = TankPass(ctx, tank, seed=seed)
         self.fish = FishPass(ctx, model if model is not None else FishModel())
@@ -72,6 +73,13 @@ class Scene:
         # from the last frame's, which on a software rasteriser saves most of a frame (fill).
         self._background: tuple[bytes, tuple, moderngl.Framebuffer] | None = None
         self._last_key: tuple[bytes, tuple] | None = None  # the camera and target last drawn
+
+    def set_options(self, *, fog: bool, glass: bool) -> None:
+        """Water fog (depth fading and darkening) and the glass edges on or off."""
+        base = self._lighting_with_fog
+        self.lighting = base if fog else replace(base, extinction_per_m=0.0, depth_darkening=0.0)
+        self.tank_pass.show_glass = glass
+        self.invalidate_background()
 
     def set_fish_looks(self, n_fish: int, seed: int = 0) -> FishAppearance:
         """Give ``n_fish`` fish their varieties and patterns (seeded); returns them."""
@@ -112,7 +120,8 @@ class Scene:
         self.frame_block.bind_to_uniform_block(FRAME.binding)
         # A blit would also write the integer ID attachment, which GL forbids from a colour
         # source, so targets with IDs always draw the tank.
-        cacheable = len(framebuffer.color_attachments) == 1
+        # (A window's default framebuffer lists no attachments; it has one colour buffer.)
+        cacheable = len(framebuffer.color_attachments or (None,)) == 1
         key = self._key(framebuffer, camera)
         fish = self.fish
         if poses is not None and len(poses):

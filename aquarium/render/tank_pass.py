@@ -119,19 +119,21 @@ class TankPass:
         self.gravel.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
         self.program["u_gravel"] = 0
         self.program["u_gravel_tile"] = GRAVEL_TILE_M
+        self.show_glass = True  # draw the glass edges
 
     def draw_opaque(self) -> None:
-        """Floor, walls (culled where they face away) and the glass edges."""
+        """Floor, walls (culled where they face away) and the glass edges (``show_glass``)."""
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.gravel.use(0)
         self.program["u_surface"] = SURFACE_FLOOR
         self._vaos[SURFACE_FLOOR].render(moderngl.TRIANGLES)
         self.program["u_surface"] = SURFACE_WALL
         self._vaos[SURFACE_WALL].render(moderngl.TRIANGLES)
-        self.lines["u_colour"] = GLASS_EDGE_COLOUR
-        self.lines["u_through_water"] = False
-        self.lines["u_depth_bias"] = 1e-4
-        self._edges.render(moderngl.LINES)
+        if self.show_glass:
+            self.lines["u_colour"] = GLASS_EDGE_COLOUR
+            self.lines["u_through_water"] = False
+            self.lines["u_depth_bias"] = 1e-4
+            self._edges.render(moderngl.LINES)
 
     def release(self) -> None:
         for obj in (*self._vaos.values(), self._edges, *self._buffers, self._edge_buffer,
