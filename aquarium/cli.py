@@ -15,7 +15,7 @@ from aquarium import __version__
 from aquarium.errors import AquariumError
 
 # Modules under aquarium.commands, in the order `aquarium --help` lists them.
-COMMANDS = ("render", "model", "swim", "segment", "synth")
+COMMANDS = ("app", "render", "model", "swim", "segment", "synth")
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -47,8 +47,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
-        parser.print_help()
-        return 0
+        # Plain `aquarium` opens the window, with app's defaults.
+        args = parser.parse_args(["app"])
     try:
         return int(args.func(args) or 0)
     except AquariumError as err:

@@ -11,6 +11,7 @@ behind it and fins read as translucent.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import moderngl
@@ -151,6 +152,7 @@ class FishPass:
         self._looks = np.zeros((0, INSTANCE_WIDTH), dtype=np.float32)
         self.triangles_drawn = 0
         self.fish_per_level = np.zeros(len(self.levels), dtype=np.int64)
+        self.prepare_seconds = 0.0
 
     # -- resources ------------------------------------------------------------------------
 
@@ -245,7 +247,15 @@ class FishPass:
     def prepare(self, camera: Camera, poses: np.ndarray, lengths: np.ndarray) -> None:
         """Choose levels and upload the frames and instance lists of fish ``poses`` (K, 9)
         radians of ``lengths`` (K,) m for ``camera``; K may not exceed the appearance's fish
-        count. Drawing follows with :meth:`draw_bodies` and :meth:`draw_fins`."""
+        count. Drawing follows with :meth:`draw_bodies` and :meth:`draw_fins`.
+        ``prepare_seconds`` keeps the time it took (CPU and upload submission)."""
+        started = time.perf_counter()
+        try:
+            self._prepare(camera, poses, lengths)
+        finally:
+            self.prepare_seconds = time.perf_counter() - started
+
+    def _prepare(self, camera: Camera, poses: np.ndarray, lengths: np.ndarray) -> None:
         poses = np.asarray(poses, dtype=np.float64).reshape(-1, 9)
         lengths = np.asarray(lengths, dtype=np.float64).reshape(-1)
         k = len(poses)

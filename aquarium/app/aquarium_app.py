@@ -1,0 +1,350 @@
+"""The aquarium window's frame loop: events, simulation, scene, panel, capture, present.
+
+One frame, in order (the loop of imgui-bundle's backend examples):
+
+1. ``poll_events``; the queued events are flushed once.
+2. ImGui gets the events and starts its frame; only then are its capture flags current, so the
+   events it does not want go to the camera, picking and placement (``controls``).
+3. The simulation advances by the wall time that passed (a fixed-step clock).
+4. The panel is laid out; it returns commands, carried out here.
+5. The scene, markers, plane grid and trail are drawn into an offscreen colour target (where the
+   scene keeps its cached tank); screenshots and recording read it there, without the panel.
+6. ImGui draws on top, and the target is blitted to the window and swapped.
+
+Drawing into a target and blitting costs one copy (~2 ms at 720p on llvmpipe), where drawing
+into the window directly would copy the cached tank *and its depth* into a window format every
+frame (~4.5 ms) (docs/GL-NOTES.md).
+"""
+
+from __future__ import annotations
+
+import signal
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from imgui_bundle import imgui, implot
+
+from aquarium.app.camera_control import CameraControl
+from aquarium.app.controls import Controls
+from aquarium.app.imgui_input import ImGuiInput
+from aquarium.app.imgui_renderer import ImGuiRenderer
+from aquarium.app.panel import Command, FrameStats, draw_panel
+from aquarium.app.picking import Picker
+from aquarium.app.placement import PlacementPlane
+from aquarium.app.simulation import Simulation
+from aquarium.app.ui_state import UiState
+from aquarium.app.window import Window
+from aquarium.motion.library import SegmentLibrary
+from aquarium.pose import POSITION
+from aquarium.render.appearance import FishAppearance, fish_appearance
+from aquarium.render.context import RenderTarget
+from aquarium.render.scene import Scene
+from aquarium.tank import DEFAULT_TANK, Tank
+
+LOOK_POOL = 1024  # fish ids share the looks of id % LOOK_POOL
+HIGHLIGHT_GAIN = 1.6  # colour multiplier of the selected fish
+MARKER_SIZE_M = 0.014
+TARGET_COLOUR = (1.0, 0.85, 0.2, 1.0)
+QUEUED_COLOUR = (1.0, 0.55, 0.15, 1.0)
+OTHER_FISH_COLOUR = (0.6, 0.6, 0.65, 1.0)
+TRAIL_COLOUR = (0.95, 0.95, 0.6, 1.0)
+GRID_COLOUR = (0.75, 0.9, 1.0, 0.18)
+
+
+@dataclass(frozen=True)
+class AppOptions:
+    """What ``aquarium app`` was asked for (checked before the window opens)."""
+
+    library: SegmentLibrary
+    library_path: str
+    fish: int = 10
+    size: tuple[int, int] = (1280, 720)
+    camera: str = "perspective"
+    seed: int = 0
+    fish_length: float | None = None
+    screenshot_dir: Path = Path(".")
+    record_poses: Path | None = None
+    frames: int | None = None
+    tank: Tank = DEFAULT_TANK
+    orbit_per_frame: float = 0.0  # radians the camera turns each frame (benchmarks)
+    profile: bool = False  # wait for the GL at each stage, so the breakdown is true
+
+
+class AquariumApp:
+    """The window, its scene and simulation; :meth:`run` is the loop."""
+
+    def __init__(self, options: AppOptions, *, title: str = "Aquarium"):
+        self.options = options
+        self.sim = Simulation(options.library, options.fish, tank=options.tank,
+                              fish_length=options.fish_length, seed=options.seed,
+                              record=options.record_poses is not None)
+        self.window = Window(options.size, title)
+        self.ctx = self.window.ctx
+        self.scene = Scene(self.ctx, options.tank, seed=options.seed)
+        self.looks_pool: FishAppearance = fish_appearance(LOOK_POOL, seed=options.seed)
+        self.camera = CameraControl(tank=options.tank, mode=options.camera)
+        self.ui = UiState()
+        self.picker = Picker(self.scene)
+        self.target: RenderTarget | None = None
+        self.recorder = None  # a VideoRecorder while recording
+        self.stats = FrameStats()
+        self._interrupted = False
+        self._looks_key: tuple | None = None
+        self._drawn_poses = np.zeros((0, 9))
+
+        imgui.create_context()
+        implot.create_context()
+        io = imgui.get_io()
+        io.set_ini_filename("")  # no imgui.ini beside the user's files
+        self.imgui_input = ImGuiInput(io)
+        self.imgui_renderer = ImGuiRenderer(self.ctx)
+        self.controls = Controls(self)
+
+    # -- the loop --------------------------------------------------------------------------
+
+    def run(self) -> int:
+        """Draw until the window closes, ``--frames`` are drawn, or Ctrl+C; then finish the
+        recording and the pose log. Returns the exit code."""
+        previous = signal.signal(signal.SIGINT, self._on_interrupt)
+        try:
+            last = time.perf_counter()
+            drawn = 0
+            while not (self.window.should_close or self._interrupted):
+                now = time.perf_counter()
+                self.frame(now - last)
+                last = now
+                drawn += 1
+                if self.options.frames is not None and drawn >= self.options.frames:
+                    break
+        finally:
+            signal.signal(signal.SIGINT, previous)
+            self.finish()
+        return 0
+
+    def _on_interrupt(self, _signum, _frame) -> None:
+        self._interrupted = True
+
+    def frame(self, wall_seconds: float) -> None:
+        """One frame of the loop (see the module docstring)."""
+        t0 = time.perf_counter()
+        self.window.poll()
+        events = self.window.events.flush()
+        size = self.window.framebuffer_size
+        self.imgui_input.set_display(self.window.window_size, size, wall_seconds)
+        self.imgui_input.feed(events)
+        imgui.new_frame()
+        io = imgui.get_io()
+        self.controls.handle(events, io.want_capture_mouse, io.want_capture_keyboard)
+        if self.options.orbit_per_frame:
+            self.camera.orbit(self.options.orbit_per_frame)
+        t1 = time.perf_counter()
+        self.sim.update(wall_seconds)
+        self._forget_missing_selection()
+        t2 = time.perf_counter()
+        commands = draw_panel(self.ui, self.sim, self.stats, self.camera.mode,
+                              self.options.library_path, io.display_size[1])
+        for command in commands:
+            self.execute(command)
+        self._draw_labels(size)
+        t3 = time.perf_counter()
+        self._draw_scene(size)
+        self._finish_gl()
+        t4 = time.perf_counter()
+        imgui.render()
+        if self.ui.panel_in_screenshot:
+            self.imgui_renderer.render(imgui.get_draw_data(), self.target.framebuffer)
+            self._capture()
+        else:
+            self._capture()
+            self.imgui_renderer.render(imgui.get_draw_data(), self.target.framebuffer)
+        self._finish_gl()
+        t5 = time.perf_counter()
+        # Colour only: the window's depth format differs from the target's, and copying it
+        # would double the cost of the blit.
+        self.ctx.copy_framebuffer(self.ctx.screen, self._present_source)
+        self.window.swap()
+        self._finish_gl()
+        t6 = time.perf_counter()
+        self._update_stats(wall_seconds, t1 - t0 + t3 - t2 + t5 - t4, t2 - t1, t4 - t3, t6 - t5)
+
+    def _finish_gl(self) -> None:
+        if self.options.profile:
+            self.ctx.finish()
+
+    def _update_stats(self, wall: float, ui: float, sim: float, draw: float,
+                      present: float) -> None:
+        s = self.stats
+        upload = self.scene.fish.prepare_seconds
+        s.frame_ms, s.simulate_ms, s.ui_ms, s.present_ms = (
+            1000 * wall, 1000 * sim, 1000 * ui, 1000 * present)
+        s.upload_ms, s.draw_ms = 1000 * upload, 1000 * (draw - upload)
+        s.recording = self.recorder is not None
+        s.smooth()
+
+    # -- drawing ---------------------------------------------------------------------------
+
+    def _draw_scene(self, size: tuple[int, int]) -> None:
+        if self.target is None or self.target.size != size:
+            if self.target is not None:
+                self._present_source.release()
+                self.target.release()
+            self.target = RenderTarget(self.ctx, size)
+            self._present_source = self.ctx.framebuffer([self.target.colour])
+        self._update_looks()
+        camera = self.camera.camera(size)
+        poses = self.sim.draw_poses()
+        self._drawn_poses = poses
+        self.scene.render(self.target, camera, poses if len(poses) else None,
+                          self.sim.lengths if len(poses) else None)
+        self._draw_markers()
+
+    def _update_looks(self) -> None:
+        key = (tuple(self.sim.fish_ids.tolist()), self.ui.selected)
+        if key == self._looks_key or not self.sim.n_fish:
+            return
+        looks = self.looks_pool.take(self.sim.fish_ids % LOOK_POOL)
+        if self.ui.selected is not None:
+            looks = looks.highlighted(self.ui.selected, HIGHLIGHT_GAIN)
+        self.scene.fish.set_appearance(looks)
+        self._looks_key = key
+
+    def _draw_markers(self) -> None:
+        markers = self.scene.markers
+        selected = self.ui.selected
+        sched = self.sim.scheduler
+        if self.ui.show_markers:
+            centres, colours = [], []
+            for fish in range(self.sim.n_fish):
+                queue = sched.queued_points(fish)
+                if not len(queue):
+                    continue
+                centres.append(queue)
+                if fish == selected:
+                    colours.append(np.array([TARGET_COLOUR] + [QUEUED_COLOUR] * (len(queue) - 1)))
+                else:
+                    colours.append(np.tile(OTHER_FISH_COLOUR, (len(queue), 1)))
+            if centres:
+                markers.draw_cubes(np.concatenate(centres), np.concatenate(colours),
+                                   size=MARKER_SIZE_M)
+        if selected is None:
+            return
+        if self.ui.show_trails:
+            markers.draw_polyline(self.sim.trail(selected), TRAIL_COLOUR)
+        plane = PlacementPlane.for_view(self.camera.mode, self.ui.plane_y, self.ui.plane_z)
+        markers.draw_lines(plane.grid(self.options.tank), GRID_COLOUR)
+
+    def _draw_labels(self, size: tuple[int, int]) -> None:
+        """Queue numbers beside the selected fish's control points (ImGui's foreground list,
+        in window pixels)."""
+        if self.ui.selected is None or not self.ui.show_markers:
+            return
+        queue = self.sim.scheduler.queued_points(self.ui.selected)
+        if not len(queue):
+            return
+        camera = self.camera.camera(size)
+        scale = np.asarray(self.window.window_size) / np.asarray(size)
+        pixels = camera.project(queue) * scale
+        draw_list = imgui.get_foreground_draw_list()
+        colour = imgui.color_convert_float4_to_u32((1.0, 1.0, 1.0, 1.0))
+        for number, (x, y) in enumerate(pixels, start=1):
+            draw_list.add_text((float(x) + 8, float(y) - 8), colour, str(number))
+
+    # -- commands --------------------------------------------------------------------------
+
+    def execute(self, command: Command) -> None:
+        """Carry out a panel or key command."""
+        name = command.name
+        if name == "screenshot":
+            self._screenshot_pending = True
+        elif name == "record":
+            self._toggle_recording()
+        elif name == "fish_count":
+            self.sim.set_fish_count(int(command.value))
+            self._forget_missing_selection()
+        elif name == "camera":
+            self.camera.set_mode(str(command.value))
+        elif name == "reset_camera":
+            self.camera.reset(self.window.framebuffer_size)
+        elif name == "clear_queue":
+            self.sim.scheduler.clear_points(int(command.value))
+        elif name == "scene_options":
+            self.scene.set_options(fog=self.ui.fog, glass=self.ui.glass)
+        else:
+            raise ValueError(f"unknown command {name!r}")
+
+    _screenshot_pending = False
+
+    def _capture(self) -> None:
+        """Screenshot and recording read the target (the 3D view; with the panel when the
+        panel is already drawn into it)."""
+        if self._screenshot_pending:
+            self._screenshot_pending = False
+            from aquarium.app.recorder import write_screenshot
+
+            path = write_screenshot(self.target.framebuffer, self.options.screenshot_dir)
+            self.ui.last_screenshot = str(path)
+            print(f"screenshot: {path}", flush=True)
+        if self.recorder is not None:
+            self.recorder.capture(self.target.framebuffer)
+
+    def _toggle_recording(self) -> None:
+        if self.recorder is None:
+            from aquarium.app.recorder import VideoRecorder, timestamped_path
+
+            path = timestamped_path(self.options.screenshot_dir, ".mp4")
+            self.recorder = VideoRecorder(self.ctx, self.window.framebuffer_size, path,
+                                          fps=self.sim.clock.fps)
+            self.ui.message = f"recording to {path}"
+        else:
+            self._stop_recording()
+
+    def _stop_recording(self) -> None:
+        path = self.recorder.stop()
+        self.recorder = None
+        self.ui.last_recording = str(path)
+        self.ui.message = f"video written: {path}"
+        print(f"video: {path}", flush=True)
+
+    def _forget_missing_selection(self) -> None:
+        if self.ui.selected is not None and self.ui.selected >= self.sim.n_fish:
+            self.ui.selected = None
+
+    # -- selection and placement (called by Controls) --------------------------------------
+
+    def select(self, fish: int | None) -> None:
+        self.ui.selected = fish
+        if fish is not None:
+            g = self.sim.poses[fish, POSITION]
+            self.ui.plane_y, self.ui.plane_z = float(g[1]), float(g[2])
+            self.ui.message = ""
+
+    def fish_at(self, pixel: tuple[float, float]) -> int | None:
+        """The fish drawn at framebuffer pixel (col, row) in the last frame."""
+        size = self.window.framebuffer_size
+        if len(self._drawn_poses) != self.sim.n_fish:
+            return None
+        return self.picker.pick(self.camera.camera(size), self._drawn_poses, self.sim.lengths,
+                                pixel)
+
+    # -- the end ---------------------------------------------------------------------------
+
+    def finish(self) -> None:
+        """Complete the recording and write the pose log; then close the window."""
+        try:
+            if self.recorder is not None:
+                self._stop_recording()
+            if self.options.record_poses is not None:
+                rows = self.sim.write_log(self.options.record_poses)
+                print(f"poses: {self.options.record_poses} ({rows} rows)", flush=True)
+        finally:
+            self.picker.release()
+            self.imgui_renderer.release()
+            if self.target is not None:
+                self._present_source.release()
+                self.target.release()
+            self.scene.release()
+            implot.destroy_context()
+            imgui.destroy_context()
+            self.window.close()
