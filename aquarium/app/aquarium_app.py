@@ -21,6 +21,7 @@ from __future__ import annotations
 import signal
 import time
 from dataclasses import dataclass
+from datetime import datetime
 from pathlib import Path
 
 import numpy as np
@@ -291,9 +292,10 @@ class AquariumApp:
 
     def _toggle_recording(self) -> None:
         if self.recorder is None:
-            from aquarium.app.recorder import VideoRecorder, timestamped_path
+            from aquarium.app.recorder import VideoRecorder, screenshot_name
 
-            path = timestamped_path(self.options.screenshot_dir, ".mp4")
+            stem = screenshot_name(datetime.now()).removesuffix(".png")
+            path = self.options.screenshot_dir / f"{stem}.mp4"
             self.recorder = VideoRecorder(self.ctx, self.window.framebuffer_size, path,
                                           fps=self.sim.clock.fps)
             self.ui.message = f"recording to {path}"
