@@ -197,9 +197,10 @@ def write_poses(
 def track_by_fish(track: PoseTrack, source: os.PathLike | str = "poses") -> np.ndarray:
     """The poses of a track as ``(F, K, 9)`` radians: F frames in frame order, K fish.
 
-    A track without a ``fish`` column holds one fish. With one (as ``aquarium swim`` and
-    ``aquarium synth`` write), every frame must hold every fish once; ``source`` names the file
-    in the one-line error otherwise.
+    A track without a ``fish`` column holds one fish. With one (as ``aquarium swim``,
+    ``aquarium synth`` and the window's pose log write), a frame holds each fish at most once;
+    a fish absent from a frame (it joined later or left earlier, as fish added and removed in
+    the window do) has NaN rows there. ``source`` names the file in the one-line error.
     """
     if "fish" not in track.extra:
         order = np.argsort(track.frame, kind="stable")
@@ -215,8 +216,8 @@ def track_by_fish(track: PoseTrack, source: os.PathLike | str = "poses") -> np.n
     out = np.full((len(frames), len(ids), 9), np.nan)
     seen = np.zeros((len(frames), len(ids)), dtype=np.int64)
     np.add.at(seen, (frame_index, fish_index), 1)
-    if np.any(seen != 1):
-        f, k = np.argwhere(seen != 1)[0]
+    if np.any(seen > 1):
+        f, k = np.argwhere(seen > 1)[0]
         raise _fail(
             source, f"frame {frames[f]} holds fish {ids[k]} {seen[f, k]} times (expected once)"
         )

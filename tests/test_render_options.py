@@ -72,3 +72,19 @@ def test_highlight_brightens_only_the_selected_fish(ctx, scene):
     left, right = slice(0, 160), slice(160, 320)
     assert np.array_equal(plain[:, left], lit[:, left])
     assert lit[:, right].sum() > plain[:, right].sum()
+
+
+def test_a_fish_absent_from_a_frame_is_not_drawn(ctx, scene):
+    camera = OrthoCamera(OrthoView("top", (320, 180), (0.0, 0.0), 600.0))
+    poses = np.zeros((2, 9))
+    poses[:, 0] = [-0.2, 0.2]
+    poses[:, 1] = 0.2
+    scene.set_fish_looks(2, seed=1)
+    both = render(ctx, scene, camera, poses)
+    alone = poses.copy()
+    alone[1] = np.nan
+    left_only = render(ctx, scene, camera, alone)
+    empty = render(ctx, scene, camera, None)
+    right = slice(160, 320)
+    np.testing.assert_array_equal(left_only[:, right], empty[:, right])
+    np.testing.assert_array_equal(left_only[:, :160], both[:, :160])

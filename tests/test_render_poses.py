@@ -47,12 +47,17 @@ def test_track_by_fish_groups_rows_by_frame_and_fish(tmp_path):
     np.testing.assert_allclose(grouped[:, :, :3], poses[:, :, :3], atol=1e-6)
 
 
-def test_track_by_fish_rejects_a_missing_or_doubled_fish():
+def test_track_by_fish_leaves_an_absent_fish_nan_and_rejects_a_doubled_one():
     poses, frame, fish = two_fish_track(3)
     track = PoseTrack(poses=poses.reshape(-1, 9)[:-1], time_s=frame[:-1] / 30.0,
                       frame=frame[:-1], extra={"fish": fish[:-1].astype(str)})
-    with pytest.raises(AquariumError, match="frame 2 holds fish 1 0 times"):
-        track_by_fish(track, "p.csv")
+    grouped = track_by_fish(track, "p.csv")  # fish 1 left before the last frame
+    assert np.isnan(grouped[2, 1]).all()
+    np.testing.assert_allclose(grouped[:2], poses[:2])
+    doubled = PoseTrack(poses=poses.reshape(-1, 9), time_s=frame / 30.0, frame=frame,
+                        extra={"fish": np.zeros(len(frame), dtype=int).astype(str)})
+    with pytest.raises(AquariumError, match="frame 0 holds fish 0 2 times"):
+        track_by_fish(doubled, "p.csv")
 
 
 def test_mp4_from_poses_has_every_frame(tmp_path):

@@ -247,8 +247,9 @@ class FishPass:
     def prepare(self, camera: Camera, poses: np.ndarray, lengths: np.ndarray) -> None:
         """Choose levels and upload the frames and instance lists of fish ``poses`` (K, 9)
         radians of ``lengths`` (K,) m for ``camera``; K may not exceed the appearance's fish
-        count. Drawing follows with :meth:`draw_bodies` and :meth:`draw_fins`.
-        ``prepare_seconds`` keeps the time it took (CPU and upload submission)."""
+        count, and fish whose pose holds NaN (absent from a recording's frame) are not drawn.
+        Drawing follows with :meth:`draw_bodies` and :meth:`draw_fins`. ``prepare_seconds``
+        keeps the time it took (CPU and upload submission)."""
         started = time.perf_counter()
         try:
             self._prepare(camera, poses, lengths)
@@ -267,8 +268,11 @@ class FishPass:
             raise ValueError(f"{k} fish to draw but looks set for "
                              f"{0 if self.appearance is None else self.appearance.n_fish}")
         self._ensure_capacity(k)
+        absent = np.isnan(poses).any(axis=1)  # fish not in this frame of a recording
+        if absent.any():
+            poses = np.where(absent[:, None], 0.0, poses)
         centres = poses[:, POSITION]
-        levels = self.choose_levels(camera, centres, lengths)
+        levels = np.where(absent, -1, self.choose_levels(camera, centres, lengths))
         # Nearest first within a level: opaque bodies then hide what lies behind them before
         # it is shaded (early depth test); the blended fins go the other way, farthest first.
         order, starts = bin_by_level(levels, len(self.levels), camera.view_depth(centres))
