@@ -88,8 +88,8 @@ def _header(stats: FrameStats) -> None:
     fps = 1000 / ms["frame_ms"] if ms["frame_ms"] > 0 else 0.0
     imgui.text(f"{fps:5.1f} fps   {ms['frame_ms']:5.2f} ms a frame")
     imgui.text_disabled(f"sim {ms['simulate_ms']:.1f}  upload {ms['upload_ms']:.1f}  draw "
-                        f"{ms['draw_ms']:.1f}  ui {ms['ui_ms']:.1f}  present "
-                        f"{ms['present_ms']:.1f}")
+                        f"{ms['draw_ms']:.1f} ms")
+    imgui.text_disabled(f"ui {ms['ui_ms']:.1f}  present {ms['present_ms']:.1f} ms")
     if stats.recording:
         imgui.text_colored((1.0, 0.25, 0.2, 1.0), "REC")
 
