@@ -1,6 +1,8 @@
 """The moderngl ImGui renderer on the EGL path, no window: pixels read back land where ImGui
 put them, nothing else is touched, textures follow ImGui 1.92's protocol, GL state survives."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -10,7 +12,12 @@ from imgui_bundle import imgui
 
 import moderngl
 
-from aquarium.app.imgui_renderer import ImGuiRenderer
+from aquarium.app.imgui_renderer import (
+    MIN_UNTEXTURED_AREA,
+    VERTEX_DTYPE,
+    ImGuiRenderer,
+    untextured_runs,
+)
 from aquarium.render.context import RenderTarget
 
 SIZE = (320, 240)
@@ -297,3 +304,105 @@ def test_an_empty_frame_draws_nothing(ui, target):
     imgui.render()
     image = draw(ui, target, imgui.get_draw_data())
     assert (image == CLEAR_BYTES).all()
+
+
+# -- untextured runs ---------------------------------------------------------------------------
+
+WHITE = (0.25, 0.5)  # a made-up white-pixel uv
+
+
+def quad(x0, y0, x1, y1, uv):
+    """4 vertices of an axis-aligned quad and its 6 indices (relative to them)."""
+    vertices = np.zeros(4, dtype=VERTEX_DTYPE)
+    vertices["pos"] = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+    vertices["uv"] = uv
+    return vertices, np.array([0, 1, 2, 0, 2, 3], dtype=np.uint32)
+
+
+def draw_list_of(*quads):
+    """One draw list from (x0, y0, x1, y1, uv) quads: vertices and indices in that order."""
+    vertices, indices = [], []
+    for n, spec in enumerate(quads):
+        v, i = quad(*spec)
+        vertices.append(v)
+        indices.append(i + 4 * n)
+    return np.concatenate(vertices), np.concatenate(indices)
+
+
+BIG, SMALL = 200.0, 10.0  # sides: BIG² is above MIN_UNTEXTURED_AREA, SMALL² below
+GLYPH_UV = (0.7, 0.1)
+
+
+def test_large_untextured_runs_are_marked_in_order_and_the_rest_merged():
+    vertices, indices = draw_list_of(
+        (0, 0, BIG, BIG, WHITE),  # window background: one large untextured run
+        (5, 5, 12, 14, GLYPH_UV),  # a glyph
+        (20, 20, 20 + SMALL, 20 + SMALL, WHITE),  # a small frame: not worth a draw
+        (25, 5, 32, 14, GLYPH_UV),
+        (0, 0, BIG, BIG / 2, WHITE),  # another large one, last
+    )
+    assert BIG * BIG / 2 >= MIN_UNTEXTURED_AREA > SMALL * SMALL
+    first, count, untextured, command = untextured_runs(
+        vertices, indices, np.array([(0, len(indices))]), WHITE)
+    assert first.tolist() == [0, 6, 24]
+    assert count.tolist() == [6, 18, 6]
+    assert untextured.tolist() == [True, False, True]
+    assert command.tolist() == [0, 0, 0]
+
+
+def test_runs_stop_at_command_boundaries_and_other_textures_stay_textured():
+    vertices, indices = draw_list_of(
+        (0, 0, BIG, BIG, WHITE), (0, 0, BIG, BIG, WHITE),  # command 0: two big quads
+        (0, 0, BIG, BIG, WHITE),  # command 1
+        (0, 0, BIG, BIG, WHITE),  # command 2: drawn with a user texture (negative count)
+    )
+    spans = np.array([(0, 12), (12, 6), (18, -6)])
+    first, count, untextured, command = untextured_runs(vertices, indices, spans, WHITE)
+    assert first.tolist() == [0, 12, 18] and count.tolist() == [12, 6, 6]
+    assert untextured.tolist() == [True, True, False]
+    assert command.tolist() == [0, 1, 2]
+
+
+def test_runs_cover_every_index_once_in_order(rng):
+    specs = []
+    for _ in range(60):
+        x, y = rng.uniform(0, 300, 2)
+        side = rng.choice([SMALL, BIG])
+        specs.append((x, y, x + side, y + side, WHITE if rng.random() < 0.5 else GLYPH_UV))
+    vertices, indices = draw_list_of(*specs)
+    cuts = np.sort(rng.choice(np.arange(1, 60), 5, replace=False)) * 6
+    bounds = np.concatenate([[0], cuts, [len(indices)]])
+    spans = np.stack([bounds[:-1], np.diff(bounds)], axis=1)
+    first, count, untextured, command = untextured_runs(vertices, indices, spans, WHITE)
+    covered = [np.arange(f, f + n) for f, n in zip(first, count, strict=True)]
+    assert np.array_equal(np.concatenate(covered), np.arange(len(indices)))
+    assert (np.diff(command) >= 0).all()
+    for f, n, plain in zip(first, count, untextured, strict=True):
+        if plain:  # every vertex of a marked run is at the white pixel
+            assert (vertices["uv"][indices[f:f + n]] == WHITE).all()
+
+
+def test_an_infinite_threshold_draws_each_command_whole():
+    vertices, indices = draw_list_of((0, 0, BIG, BIG, WHITE), (0, 0, 5, 5, GLYPH_UV))
+    first, count, untextured, command = untextured_runs(
+        vertices, indices, np.array([(0, 6), (6, 6)]), WHITE, min_area=math.inf)
+    assert first.tolist() == [0, 6] and count.tolist() == [6, 6]
+    assert not untextured.any() and command.tolist() == [0, 1]
+
+
+def test_drawing_large_untextured_runs_apart_changes_no_pixel(ui, target):
+    # A panel with a big background, text, widgets and a plot of anti-aliased lines.
+    def content(draw_list):
+        imgui.text("Koi 0123456789")
+        imgui.button("Screenshot (P)")
+        points = [imgui.ImVec2(60.0 + 3 * k, 120.0 + 20 * math.sin(k / 4)) for k in range(50)]
+        draw_list.add_polyline(points, u32((1, 1, 0, 1)), 1.5, 0)
+        draw_list.add_rect_filled((150, 40), (230, 170), u32((0.3, 0.9, 0.3, 0.6)))
+
+    data = panel_frame(content=content)
+    ui.min_untextured_area = math.inf
+    expected = draw(ui, target, data).copy()
+    assert ui.draw_calls["untextured"] == 0
+    ui.min_untextured_area = MIN_UNTEXTURED_AREA
+    assert np.array_equal(draw(ui, target, data), expected)
+    assert ui.draw_calls["untextured"] >= 1  # the panel's background at least

@@ -8,7 +8,14 @@ are needed.
 
 Vertices and indices are read straight from ImGui's own buffers (no copy in Python): 20-byte
 vertices (2 float position in display pixels, 2 float uv, 4 unsigned-byte colour) and 32-bit
-indices. Each draw command is one indexed draw with its clip rectangle as the scissor box.
+indices. Each draw command is drawn with its clip rectangle as the scissor box.
+
+Untextured shapes sample the atlas's white pixel, which costs a texture fetch per pixel for
+nothing; on a software rasteriser (llvmpipe) that fetch is about half the cost of a panel's
+pixels, and the big shapes (window and plot backgrounds) are most of its pixels. So a command
+is cut, in order, into runs, and the runs of untextured triangles that cover at least
+``MIN_UNTEXTURED_AREA`` are drawn by a variant of the shader without the fetch; the pixels
+are the same (white is exactly 1).
 """
 
 from __future__ import annotations
@@ -30,6 +37,14 @@ from aquarium.render.shaders import create_program
 
 _VERTEX_FORMAT = "2f 2f 4f1"  # position, uv, colour: imgui.VERTEX_SIZE bytes
 _VERTEX_ATTRIBUTES = (attr.POSITION, attr.UV, attr.COLOUR)
+_UNTEXTURED_FORMAT = "2f 8x 4f1"  # the same vertices, uv skipped
+_UNTEXTURED_ATTRIBUTES = (attr.POSITION, attr.COLOUR)
+#: ImGui's vertex layout, for reading its vertex buffer in place.
+VERTEX_DTYPE = np.dtype([("pos", "<f4", 2), ("uv", "<f4", 2), ("col", "u1", 4)])
+
+#: Display pixels² an untextured run must cover to get a draw of its own: below that the
+#: extra draw call costs more than the texture fetches it saves.
+MIN_UNTEXTURED_AREA = 16384.0
 
 # What ImGui's reference OpenGL backend blends with: straight alpha for colour, and alpha that
 # accumulates coverage (so a panel over a transparent target leaves it opaque where drawn).
@@ -39,6 +54,15 @@ _BLEND_FUNC = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA,
 _COMPONENTS = {imgui.ImTextureFormat.rgba32: 4, imgui.ImTextureFormat.alpha8: 1}
 
 
+def _view(address: int, count: int, dtype: np.dtype) -> np.ndarray:
+    """``count`` items of ``dtype`` at ``address`` (ImGui's memory, valid until its next frame),
+    without a copy."""
+    if count == 0:
+        return np.zeros(0, dtype=dtype)
+    return np.frombuffer((ctypes.c_ubyte * (count * dtype.itemsize)).from_address(address),
+                         dtype=dtype)
+
+
 @dataclass
 class TextureEvents:
     """How many times textures were created, updated and destroyed (for tests and stats)."""
@@ -46,6 +70,74 @@ class TextureEvents:
     created: int = 0
     updated: int = 0
     destroyed: int = 0
+
+
+def untextured_runs(
+    vertices: np.ndarray,
+    indices: np.ndarray,
+    spans: np.ndarray,
+    white_uv: tuple[float, float],
+    min_area: float = MIN_UNTEXTURED_AREA,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Cut draw commands into runs of triangles, marking the large untextured ones.
+
+    A triangle is untextured when its three vertices all sit at ``white_uv``. Within each
+    command, consecutive untextured triangles form a run; a run covering at least
+    ``min_area`` display pixels² is marked, and everything else is merged into textured runs.
+    Order is kept, so blending gives the same result.
+
+    Parameters
+    ----------
+    vertices : (V,) of :data:`VERTEX_DTYPE`, one draw list's vertices.
+    indices : (I,) uint32, its triangle indices (I divisible by 3).
+    spans : (C, 2) int, each command's first index and index count, in draw order, one
+        after the other (ImGui's layout); a command whose texture is not the atlas is given
+        with a negative count (it stays textured; the absolute value is its count).
+    white_uv : the atlas's white-pixel uv.
+
+    Returns
+    -------
+    first, count : (R,) int, each run's first index and index count.
+    untextured : (R,) bool.
+    command : (R,) int, the command (row of ``spans``) each run belongs to.
+    """
+    spans = np.asarray(spans, dtype=np.int64).reshape(-1, 2)
+    first_tri, tri_counts = spans[:, 0] // 3, np.abs(spans[:, 1]) // 3
+    whole = (3 * first_tri, 3 * tri_counts, np.zeros(len(spans), dtype=bool),
+             np.arange(len(spans)))
+    if not len(spans) or not np.isfinite(min_area):
+        return whole
+    if np.any(first_tri[1:] != first_tri[:-1] + tri_counts[:-1]):
+        return whole  # not ImGui's back-to-back layout: draw each command as it is
+    begin, end = int(first_tri[0]), int(first_tri[-1] + tri_counts[-1])
+    triangles = indices[3 * begin:3 * end].reshape(-1, 3)  # (T, 3), in draw order
+    command_ids = np.repeat(np.arange(len(spans)), tri_counts)
+    # uv compared as bit patterns, column by column: much faster than the structured field.
+    words = vertices.view(np.uint32).reshape(len(vertices), -1)
+    white = np.asarray(white_uv, dtype=np.float32).view(np.uint32)
+    at_white = (words[:, 2] == white[0]) & (words[:, 3] == white[1])
+    plain = at_white[triangles[:, 0]] & at_white[triangles[:, 1]] & at_white[triangles[:, 2]]
+    plain &= spans[command_ids, 1] > 0
+    command_start = np.zeros(len(plain), dtype=bool)
+    command_start[np.cumsum(tri_counts)[:-1]] = True
+    command_start[0] = True
+
+    def breaks(flags: np.ndarray) -> np.ndarray:
+        out = command_start.copy()
+        out[1:] |= flags[1:] != flags[:-1]
+        return out
+
+    segment = np.cumsum(breaks(plain)) - 1
+    which = np.flatnonzero(plain)
+    corners = vertices["pos"][triangles[which]].astype(np.float64)  # (P, 3, 2)
+    edge1, edge2 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+    area = 0.5 * np.abs(edge1[:, 0] * edge2[:, 1] - edge1[:, 1] * edge2[:, 0])
+    segment_area = np.bincount(segment[which], weights=area, minlength=segment[-1] + 1)
+    big = plain & (segment_area[segment] >= min_area)
+    run_start = np.flatnonzero(breaks(big))
+    run_end = np.append(run_start[1:], len(big))
+    return (3 * (begin + run_start), 3 * (run_end - run_start), big[run_start],
+            command_ids[run_start])
 
 
 class _StreamBuffer:
@@ -88,12 +180,19 @@ class ImGuiRenderer:
         self.program = create_program(ctx, "imgui.vert", "imgui.frag",
                                       attributes=_VERTEX_ATTRIBUTES)
         self.program["u_texture"] = 0
+        self.untextured_program = create_program(ctx, "imgui.vert", "imgui.frag",
+                                                 defines={"UNTEXTURED": 1},
+                                                 attributes=_UNTEXTURED_ATTRIBUTES)
         self._vertices = _StreamBuffer(ctx, 64 * 1024)
         self._indices = _StreamBuffer(ctx, 32 * 1024)
         self._vao: moderngl.VertexArray | None = None
+        self._untextured_vao: moderngl.VertexArray | None = None
         self._vao_generation = (-1, -1)
         self.textures: dict[int, moderngl.Texture] = {}  # ImGui texture id -> texture
         self.texture_events = TextureEvents()
+        # math.inf draws everything textured (the plain renderer, for comparison).
+        self.min_untextured_area = MIN_UNTEXTURED_AREA
+        self.draw_calls = {"textured": 0, "untextured": 0}  # of the last render
         io = imgui.get_io()
         io.backend_flags |= imgui.BackendFlags_.renderer_has_textures
         platform = imgui.get_platform_io()
@@ -162,14 +261,18 @@ class ImGuiRenderer:
         left at moderngl's default (moderngl cannot read it back).
         """
         self.update_textures(draw_data.textures)
+        self.draw_calls = {"textured": 0, "untextured": 0}
         scale_x, scale_y = draw_data.framebuffer_scale
         width = int(draw_data.display_size.x * scale_x)
         height = int(draw_data.display_size.y * scale_y)
         if width <= 0 or height <= 0 or draw_data.total_idx_count == 0:
             return
         pos_x, pos_y = draw_data.display_pos
-        self.program["u_display_pos"] = (pos_x, pos_y)
-        self.program["u_display_size"] = (draw_data.display_size.x, draw_data.display_size.y)
+        for program in (self.program, self.untextured_program):
+            program["u_display_pos"] = (pos_x, pos_y)
+            program["u_display_size"] = (draw_data.display_size.x, draw_data.display_size.y)
+        atlas = imgui.get_io().fonts.tex_data.tex_id  # its white pixel is the one below
+        white = imgui.get_io().fonts.tex_uv_white_pixel
         saved_viewport, saved_scissor = framebuffer.viewport, framebuffer.scissor
         scissor_was_full = saved_scissor == (0, 0, *framebuffer.size)
         previous = self.ctx.fbo
@@ -183,7 +286,7 @@ class ImGuiRenderer:
                 framebuffer.viewport = (0, 0, width, height)
                 for draw_list in draw_data.cmd_lists:
                     self._draw_list(draw_list, framebuffer, (pos_x, pos_y), (scale_x, scale_y),
-                                    height)
+                                    height, atlas, (white.x, white.y))
         finally:
             scope.release()
             self.ctx.blend_func = moderngl.DEFAULT_BLENDING
@@ -197,43 +300,69 @@ class ImGuiRenderer:
             else:
                 self.ctx.fbo = None
 
-    def _draw_list(self, draw_list, framebuffer, origin, scale, height: int) -> None:
+    def _draw_list(self, draw_list, framebuffer, origin, scale, height: int, atlas: int,
+                   white_uv: tuple[float, float]) -> None:
         vertices, indices = draw_list.vtx_buffer, draw_list.idx_buffer
-        self._vertices.fill(vertices.data_address(), vertices.size() * imgui.VERTEX_SIZE)
-        self._indices.fill(indices.data_address(), indices.size() * imgui.INDEX_SIZE)
-        vao = self._vertex_array()
-        for command in draw_list.cmd_buffer:
-            if command.user_callback_data is not None or command.elem_count == 0:
-                continue
-            # The clip rectangle in framebuffer pixels, y flipped for GL (origin bottom-left).
-            x0 = (command.clip_rect.x - origin[0]) * scale[0]
-            y0 = (command.clip_rect.y - origin[1]) * scale[1]
-            x1 = (command.clip_rect.z - origin[0]) * scale[0]
-            y1 = (command.clip_rect.w - origin[1]) * scale[1]
-            if x1 <= x0 or y1 <= y0:
-                continue
-            framebuffer.scissor = (int(x0), int(height - y1), int(x1 - x0), int(y1 - y0))
-            texture = self.textures.get(command.get_tex_id())
-            if texture is None:
-                raise RuntimeError(f"ImGui drew with texture id {command.get_tex_id()}, "
-                                   "which this renderer did not create")
-            texture.use(0)
-            vao.render(moderngl.TRIANGLES, vertices=command.elem_count,
-                       first=command.idx_offset)
+        n_vertices, n_indices = vertices.size(), indices.size()
+        self._vertices.fill(vertices.data_address(), n_vertices * imgui.VERTEX_SIZE)
+        self._indices.fill(indices.data_address(), n_indices * imgui.INDEX_SIZE)
+        textured_vao, untextured_vao = self._vertex_arrays()
+        commands = [c for c in draw_list.cmd_buffer
+                    if c.user_callback_data is None and c.elem_count > 0]
+        # Commands drawn with another texture than the atlas have no white pixel: negative
+        # counts keep them textured.
+        spans = np.array([(c.idx_offset, c.elem_count if c.get_tex_id() == atlas
+                           else -c.elem_count) for c in commands], dtype=np.int64)
+        first, count, untextured, command_of = untextured_runs(
+            _view(vertices.data_address(), n_vertices, VERTEX_DTYPE),
+            _view(indices.data_address(), n_indices, np.dtype("<u4")),
+            spans, white_uv, self.min_untextured_area)
+        current = -1
+        for start, n, plain, index in zip(first.tolist(), count.tolist(), untextured.tolist(),
+                                          command_of.tolist(), strict=True):
+            if index != current:
+                current = index
+                command = commands[index]
+                # The clip rectangle in framebuffer pixels, y flipped for GL (origin
+                # bottom-left).
+                x0 = (command.clip_rect.x - origin[0]) * scale[0]
+                y0 = (command.clip_rect.y - origin[1]) * scale[1]
+                x1 = (command.clip_rect.z - origin[0]) * scale[0]
+                y1 = (command.clip_rect.w - origin[1]) * scale[1]
+                visible = x1 > x0 and y1 > y0
+                if not visible:
+                    continue
+                framebuffer.scissor = (int(x0), int(height - y1), int(x1 - x0), int(y1 - y0))
+                texture = self.textures.get(command.get_tex_id())
+                if texture is None:
+                    raise RuntimeError(f"ImGui drew with texture id {command.get_tex_id()}, "
+                                       "which this renderer did not create")
+                texture.use(0)
+            if visible:
+                vao = untextured_vao if plain else textured_vao
+                vao.render(moderngl.TRIANGLES, vertices=n, first=start)
+                self.draw_calls["untextured" if plain else "textured"] += 1
 
-    def _vertex_array(self) -> moderngl.VertexArray:
+    def _vertex_arrays(self) -> tuple[moderngl.VertexArray, moderngl.VertexArray]:
         generation = (self._vertices.generation, self._indices.generation)
         if self._vao is None or self._vao_generation != generation:
-            if self._vao is not None:
-                self._vao.release()
-            self._vao = self.ctx.vertex_array(
-                self.program,
-                [(self._vertices.buffer, _VERTEX_FORMAT, *_VERTEX_ATTRIBUTES)],
-                index_buffer=self._indices.buffer,
-                index_element_size=imgui.INDEX_SIZE,
+            for vao in (self._vao, self._untextured_vao):
+                if vao is not None:
+                    vao.release()
+            self._vao, self._untextured_vao = (
+                self.ctx.vertex_array(
+                    program,
+                    [(self._vertices.buffer, layout, *names)],
+                    index_buffer=self._indices.buffer,
+                    index_element_size=imgui.INDEX_SIZE,
+                )
+                for program, layout, names in (
+                    (self.program, _VERTEX_FORMAT, _VERTEX_ATTRIBUTES),
+                    (self.untextured_program, _UNTEXTURED_FORMAT, _UNTEXTURED_ATTRIBUTES),
+                )
             )
             self._vao_generation = generation
-        return self._vao
+        return self._vao, self._untextured_vao
 
     def release(self) -> None:
         """Free the GL objects and every texture; ImGui is told the textures are gone."""
@@ -245,7 +374,8 @@ class ImGuiRenderer:
         for texture in self.textures.values():
             texture.release()
         self.textures.clear()
-        for obj in (self._vao, self._vertices.buffer, self._indices.buffer, self.program):
+        for obj in (self._vao, self._untextured_vao, self._vertices.buffer,
+                    self._indices.buffer, self.program, self.untextured_program):
             if obj is not None:
                 obj.release()
-        self._vao = None
+        self._vao = self._untextured_vao = None
