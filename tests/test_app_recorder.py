@@ -4,6 +4,8 @@ replace a file."""
 
 import datetime as dt
 import os
+import subprocess
+import sys
 import time
 
 import cv2
@@ -83,6 +85,47 @@ def test_a_recording_reads_back_with_every_frame_in_order_and_upright(ctx, targe
         assert np.abs(centre_of(top) - top_colour(k)).max() <= CODEC_TOLERANCE, k
         assert np.abs(centre_of(bottom) - BOTTOM).max() <= CODEC_TOLERANCE, k
     assert [p.name for p in tmp_path.iterdir()] == ["clip.mp4"]  # no temporary file left
+
+
+def test_an_interrupt_mid_recording_still_completes_the_file(ctx, target, tmp_path):
+    path = tmp_path / "interrupted.mp4"
+    recorder = VideoRecorder(ctx, SIZE, path, FPS)
+    with pytest.raises(KeyboardInterrupt):
+        try:
+            for k in range(20):
+                draw_pattern(target, k)
+                recorder.capture(target.framebuffer)
+                if k == 7:
+                    raise KeyboardInterrupt  # Ctrl+C between two frames
+        finally:
+            recorder.stop()
+    frames = read_video(path)
+    assert len(frames) == 8
+    assert np.abs(centre_of(frames[7][: SIZE[1] // 2]) - top_colour(7)).max() <= CODEC_TOLERANCE
+
+
+EXIT_WITHOUT_STOP = """
+import sys
+from aquarium.app.recorder import VideoRecorder
+from aquarium.render.context import RenderTarget, create_offscreen_context
+ctx = create_offscreen_context()
+target = RenderTarget(ctx, (96, 64))
+recorder = VideoRecorder(ctx, (96, 64), sys.argv[1], 30.0)
+for k in range(5):
+    target.clear((0.2 * k, 0.5, 0.5))
+    recorder.capture(target.framebuffer)
+# no stop(): the interpreter exits with a frame still in GL memory
+"""
+
+
+def test_an_interpreter_that_exits_without_stop_still_completes_the_file(tmp_path):
+    path = tmp_path / "forgotten.mp4"
+    done = subprocess.run([sys.executable, "-c", EXIT_WITHOUT_STOP, str(path)],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stderr == ""
+    assert len(read_video(path)) == 5
+    assert [p.name for p in tmp_path.iterdir()] == ["forgotten.mp4"]
 
 
 def test_a_slow_encoder_makes_capture_wait_and_no_frame_is_lost(ctx, target, tmp_path,

@@ -28,6 +28,7 @@ import collections
 import datetime as dt
 import os
 import queue
+import sys
 import threading
 import time
 from collections.abc import Callable
@@ -103,8 +104,8 @@ class VideoRecorder:
         )
         self._thread.start()
         # A daemon thread, so a forgotten recorder cannot hang the interpreter's exit; at exit
-        # it is still given the frames it has and finishes the file.
-        atexit.register(self._finish_writer)
+        # the recording is still stopped, so the file is complete.
+        atexit.register(self._stop_at_exit)
 
     @property
     def recording(self) -> bool:
@@ -148,7 +149,7 @@ class VideoRecorder:
                     self._hand_over(self._in_flight.popleft())
             finally:
                 self._finish_writer()
-                atexit.unregister(self._finish_writer)
+                atexit.unregister(self._stop_at_exit)
                 for buffer in (*self._free, *self._in_flight):
                     buffer.release()
                 self._free.clear()
@@ -181,6 +182,17 @@ class VideoRecorder:
                     continue
         finally:
             self.stall_seconds += time.perf_counter() - start
+
+    def _stop_at_exit(self) -> None:
+        """:meth:`stop` for an interpreter that exits without it. The GL context may be gone
+        by then, so the last frame (still in GL memory) may be lost; the file is completed
+        with the frames already read, and any failure is told on stderr (nobody is left to
+        catch it)."""
+        try:
+            self.stop()
+        except Exception as err:  # at exit there is no caller to raise to
+            self._finish_writer()
+            print(f"{self.path}: recording stopped at exit: {err}", file=sys.stderr)
 
     def _finish_writer(self) -> None:
         if self._thread.is_alive():
