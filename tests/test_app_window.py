@@ -10,8 +10,10 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import cv2
@@ -80,6 +82,7 @@ def test_a_drag_orbits_and_selects_nothing(display, tmp_path):
     assert result["yaw_change"] == pytest.approx(90 * 0.006, abs=4 * 0.006)
     assert result["pitch_change"] == pytest.approx(40 * 0.006, abs=4 * 0.006)
     assert result["mode_after_3"] == "front"
+    assert result["target_after_resize"] == [640, 400]  # drawn at the new framebuffer size
 
 
 def test_screenshot_video_and_pose_log(display, tmp_path):
@@ -128,6 +131,36 @@ def test_frames_exits_zero_and_no_display_is_one_line(display, tmp_path):
     assert done.returncode == 2
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and "no display" in lines[0] and "aquarium render" in lines[0]
+
+
+def test_ctrl_c_completes_the_recording_and_the_pose_log(display, tmp_path):
+    env = {**os.environ, "DISPLAY": display}
+    log = tmp_path / "poses.csv"
+    app = subprocess.Popen([sys.executable, "-m", "aquarium.cli", "app", "--fish", "4",
+                            "--size", "640x360", "--record-poses", str(log)], env=env,
+                           cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True)
+    try:
+        started = app.stdout.readline()  # printed when the frame loop starts
+        assert started.startswith("aquarium app: 4 fish"), started
+        window = subprocess.run(["xdotool", "search", "--sync", "--name", "^Aquarium$"],
+                                env=env, capture_output=True, text=True, timeout=60,
+                                check=True).stdout.split()[0]
+        subprocess.run(["xdotool", "key", "--window", window, "v"], env=env, check=True)
+        time.sleep(2.0)
+        app.send_signal(signal.SIGINT)
+        out, err = app.communicate(timeout=60)
+    finally:
+        app.kill()
+    assert app.returncode == 0, err
+    videos = list(tmp_path.glob("aquarium-*.mp4"))
+    assert len(videos) == 1 and f"video: {videos[0]}" in out
+    capture = cv2.VideoCapture(str(videos[0]))
+    assert capture.read()[0]
+    capture.release()
+    frames = track_by_fish(read_poses(log), log)
+    assert frames.shape[1] == 4 and len(frames) >= 2
+    assert not list(tmp_path.glob("*.tmp*"))  # nothing half-written left behind
 
 
 @pytest.mark.parametrize("args, words", [

@@ -146,6 +146,9 @@ def drag_orbits(out: Path) -> dict:
               "pitch_change": app.camera.pitch - pitch, "selected": app.ui.selected}
     driver.key("3")
     result["mode_after_3"] = app.camera.mode
+    xdotool("windowsize", driver.window, "640", "400")
+    driver.pump(4)
+    result["target_after_resize"] = list(app.target.size)
     driver.close()
     return result
 

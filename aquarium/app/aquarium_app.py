@@ -110,6 +110,8 @@ class AquariumApp:
         recording and the pose log. Returns the exit code."""
         previous = signal.signal(signal.SIGINT, self._on_interrupt)
         try:
+            print(f"aquarium app: {self.sim.n_fish} fish from {self.options.library_path}; "
+                  "P screenshot, V video, Ctrl+C or close the window to quit", flush=True)
             last = time.perf_counter()
             drawn = 0
             while not (self.window.should_close or self._interrupted):
@@ -237,8 +239,14 @@ class AquariumApp:
         markers.draw_lines(plane.grid(self.options.tank), GRID_COLOUR)
 
     def _draw_labels(self, size: tuple[int, int]) -> None:
-        """Queue numbers beside the selected fish's control points (ImGui's foreground list,
-        in window pixels)."""
+        """The recording indicator, and queue numbers beside the selected fish's control
+        points (ImGui's foreground list, in window pixels)."""
+        draw_list = imgui.get_foreground_draw_list()
+        if self.recorder is not None:
+            width = self.window.window_size[0]
+            red = imgui.color_convert_float4_to_u32((0.95, 0.15, 0.1, 1.0))
+            draw_list.add_circle_filled((width - 70, 22), 8, red)
+            draw_list.add_text((width - 56, 14), red, "REC")
         if self.ui.selected is None or not self.ui.show_markers:
             return
         queue = self.sim.scheduler.queued_points(self.ui.selected)
@@ -247,7 +255,6 @@ class AquariumApp:
         camera = self.camera.camera(size)
         scale = np.asarray(self.window.window_size) / np.asarray(size)
         pixels = camera.project(queue) * scale
-        draw_list = imgui.get_foreground_draw_list()
         colour = imgui.color_convert_float4_to_u32((1.0, 1.0, 1.0, 1.0))
         for number, (x, y) in enumerate(pixels, start=1):
             draw_list.add_text((float(x) + 8, float(y) - 8), colour, str(number))

@@ -17,6 +17,7 @@ from aquarium.app.history import PoseHistory
 from aquarium.app.pose_log import PoseLog
 from aquarium.motion.library import SegmentLibrary
 from aquarium.motion.scheduler import Scheduler
+from aquarium.motion.source import ScheduledMotion
 from aquarium.pose import POSITION, RY, wrap_angle
 from aquarium.tank import DEFAULT_TANK, Tank
 
@@ -52,7 +53,10 @@ class Simulation:
         self.fish_length = fish_length
         self.scheduler = Scheduler(library, n_fish, tank=tank, body_length=fish_length,
                                    seed=seed)
-        self.clock = FixedClock(fps=float(library.fps))
+        # The window draws a MotionSource like `aquarium render`; it is always scheduled here,
+        # because selection and control points need the scheduler behind it.
+        self.motion = ScheduledMotion(self.scheduler)
+        self.clock = FixedClock(fps=float(self.motion.fps))
         self.fish_ids = np.arange(n_fish, dtype=np.int64)
         self._next_id = n_fish
         self.history = PoseHistory(max(2, round(HISTORY_SECONDS * library.fps)), n_fish)
@@ -74,7 +78,7 @@ class Simulation:
     @property
     def lengths(self) -> np.ndarray:
         """(K,) body lengths, metres."""
-        return self.scheduler.body_length
+        return self.motion.lengths
 
     @property
     def poses(self) -> np.ndarray:
@@ -107,7 +111,7 @@ class Simulation:
     def step(self) -> None:
         """Simulate one frame."""
         np.copyto(self._previous, self.scheduler.poses)
-        self.scheduler.advance()
+        self.motion.step()
         self._record_frame()
 
     def _record_frame(self) -> None:

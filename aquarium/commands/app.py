@@ -75,7 +75,7 @@ def options_from(args: argparse.Namespace):
     if args.frames is not None:
         frames = int(parse_option("--frames", args.frames, non_negative_int))
         in_range("--frames", frames, 1, 10_000_000)
-    shots = Path(args.screenshot_dir)
+    shots = Path(args.screenshot_dir).resolve()  # printed paths then say where files went
     if not shots.is_dir():
         raise AquariumError(f"--screenshot-dir {shots}: no such folder")
     if not os.access(shots, os.W_OK):

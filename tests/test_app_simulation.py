@@ -1,0 +1,74 @@
+"""The window's simulation without a window: fish come and go, the clock drives the frames,
+the pose log follows the fish by their session ids."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from aquarium.app.simulation import Simulation
+from aquarium.motion.synthetic_library import read_default_library
+from aquarium.pose import read_poses, track_by_fish
+
+
+@pytest.fixture(scope="module")
+def library():
+    return read_default_library()
+
+
+def test_added_and_removed_fish_leave_the_others_swimming_as_before(library):
+    alone = Simulation(library, 4, seed=3)
+    changed = Simulation(library, 4, seed=3)
+    for _ in range(20):
+        alone.step()
+        changed.step()
+    changed.set_fish_count(9)
+    assert changed.n_fish == 9 and list(changed.fish_ids) == list(range(9))
+    for _ in range(30):
+        alone.step()
+        changed.step()
+    np.testing.assert_allclose(changed.poses[:4], alone.poses, atol=1e-12)
+    changed.set_fish_count(2)
+    changed.set_fish_count(3)  # a new fish gets a new id, never a removed one's
+    assert list(changed.fish_ids) == [0, 1, 9]
+    for _ in range(10):
+        alone.step()
+        changed.step()
+    np.testing.assert_allclose(changed.poses[:2], alone.poses[:2], atol=1e-12)
+
+
+def test_the_clock_drives_frames_at_the_librarys_rate(library):
+    sim = Simulation(library, 2, seed=1)
+    frames = sim.update(1.0)  # a long stall takes at most the clock's cap
+    assert frames == sim.clock.max_steps
+    total = sum(sim.update(1 / 60) for _ in range(60))  # one second at 60 draws a second
+    assert total == pytest.approx(library.fps, abs=1)
+    sim.clock.paused = True
+    assert sim.update(1.0) == 0
+    np.testing.assert_array_equal(sim.draw_poses(), sim.poses)
+
+
+def test_drawn_poses_interpolate_between_the_last_two_frames(library):
+    sim = Simulation(library, 3, seed=2)
+    sim.step()
+    before = sim.poses.copy()
+    sim.step()
+    after = sim.poses.copy()
+    sim.clock.advance(0.5 / sim.clock.fps)  # half a frame into the next
+    mid = sim.draw_poses()
+    np.testing.assert_allclose(mid[:, :3], (before[:, :3] + after[:, :3]) / 2, atol=1e-12)
+
+
+def test_the_pose_log_holds_every_fish_at_every_frame(library, tmp_path):
+    sim = Simulation(library, 3, seed=5, record=True)
+    for _ in range(10):
+        sim.step()
+    sim.set_fish_count(4)
+    for _ in range(5):
+        sim.step()
+    path = tmp_path / "log.csv"
+    assert sim.write_log(path) == 11 * 3 + 5 * 4
+    frames = track_by_fish(read_poses(path), path)
+    assert frames.shape == (16, 4, 9)
+    assert np.isnan(frames[:11, 3]).all() and not np.isnan(frames[11:]).any()
+    np.testing.assert_allclose(frames[-1], sim.poses, atol=1e-5)
