@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import tempfile
 from collections.abc import Iterator
@@ -55,3 +56,23 @@ def atomic_text(path: str | os.PathLike, newline: str | None = "") -> Iterator:
     """Open a text file for writing that appears at ``path`` only when the block succeeds."""
     with atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline=newline) as f:
         yield f
+
+
+def read_json(path: str | os.PathLike):
+    """The parsed JSON document at ``path``; a missing, unreadable or malformed file raises
+    one-line :class:`AquariumError` naming it."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except FileNotFoundError:
+        raise AquariumError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise AquariumError(f"{path}: is a folder, not a file") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise AquariumError(f"{path}: cannot read ({err.__class__.__name__}: {err})") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as err:
+        raise AquariumError(
+            f"{path}: not JSON ({err.msg} at line {err.lineno} column {err.colno})"
+        ) from None

@@ -7,6 +7,7 @@ video) and the renderer's orthographic cameras, so a pixel means the same place 
   (so -z is up in the image).
 - ``front``: looks along -z (from the +z glass); image x grows with world x, image y grows with
   -y (so +y is up in the image).
+- ``mirror``: either view filmed through a mirror: image x grows with -x instead.
 
 Pixel ``(col, row)`` covers ``[col, col+1) x [row, row+1)``; its centre is at ``+0.5``.
 """
@@ -26,19 +27,22 @@ ViewName = Literal["top", "front"]
 @dataclass(frozen=True)
 class OrthoView:
     """An orthographic view: ``size`` (width, height) pixels, centred on ``centre`` (2,) metres
-    in the view plane (x, z) for top and (x, y) for front, at ``pixels_per_metre``."""
+    in the view plane (x, z) for top and (x, y) for front, at ``pixels_per_metre``; with
+    ``mirror`` the columns grow with -x (a view seen through a mirror)."""
 
     name: ViewName
     size: tuple[int, int]
     centre: tuple[float, float]
     pixels_per_metre: float
+    mirror: bool = False
 
     def project(self, points: np.ndarray) -> np.ndarray:
         """World points (..., 3) metres -> image coordinates (..., 2) pixels (col, row)."""
         points = np.asarray(points, dtype=np.float64)
         w, h = self.size
         cx, cy = self.centre
-        col = (points[..., 0] - cx) * self.pixels_per_metre + w / 2
+        across = (points[..., 0] - cx) * self.pixels_per_metre
+        col = w / 2 - across if self.mirror else w / 2 + across
         if self.name == "top":
             row = (points[..., 2] - cy) * self.pixels_per_metre + h / 2
         else:
