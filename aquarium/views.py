@@ -38,16 +38,26 @@ class OrthoView:
 
     def project(self, points: np.ndarray) -> np.ndarray:
         """World points (..., 3) metres -> image coordinates (..., 2) pixels (col, row)."""
-        points = np.asarray(points, dtype=np.float64)
+        matrix, offset = self.affine
+        return np.asarray(points, dtype=np.float64) @ matrix.T + offset
+
+    @property
+    def affine(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(matrix (2, 3), offset (2,))``: pixel = matrix @ world point + offset; a world
+        vector (a difference of points) maps by ``matrix`` alone."""
         w, h = self.size
         cx, cy = self.centre
-        across = (points[..., 0] - cx) * self.pixels_per_metre
-        col = w / 2 - across if self.mirror else w / 2 + across
+        ppm = self.pixels_per_metre
+        sign = -1.0 if self.mirror else 1.0
+        matrix = np.zeros((2, 3))
+        matrix[0, 0] = sign * ppm
         if self.name == "top":
-            row = (points[..., 2] - cy) * self.pixels_per_metre + h / 2
+            matrix[1, 2] = ppm
+            offset = np.array([w / 2 - sign * cx * ppm, h / 2 - cy * ppm])
         else:
-            row = h / 2 - (points[..., 1] - cy) * self.pixels_per_metre
-        return np.stack([col, row], axis=-1)
+            matrix[1, 1] = -ppm
+            offset = np.array([w / 2 - sign * cx * ppm, h / 2 + cy * ppm])
+        return matrix, offset
 
     @property
     def half_extent(self) -> tuple[float, float]:

@@ -133,3 +133,28 @@ def test_chord_deviation_bounds_the_outline_error_seen_from_top_and_front(along,
     # A bound over every view and edge, not a loose one: seen from top and front the outline
     # strays about half of it (measured 0.48-0.53).
     assert worst >= 0.4 * bound
+
+
+@pytest.mark.parametrize("name", ["top", "front"])
+def test_batched_body_outlines_fill_like_the_mesh_silhouette(model, name):
+    # The analytic outline is the exact surface's; the finest mesh is within its chord error
+    # (well under a pixel here), so the two masks differ only along the boundary.
+    from aquarium.body.silhouette import BodyOutline
+
+    rng = np.random.default_rng(3)
+    view = OrthoView(name, (640, 480), (0.0, 0.1 if name == "front" else 0.0), 1500.0)
+    poses = np.zeros((6, 9))
+    poses[:, 1] = 0.1
+    # Headings away from end-on in the side view: there the outline is a disc-like blob.
+    poses[:, 3] = rng.uniform(-0.9, 0.9, 6) + rng.integers(0, 2, 6) * np.pi
+    poses[:, 4] = rng.uniform(-0.4, 0.4, 6)
+    poses[:, 5:] = rng.uniform(-0.3, 0.3, (6, 4))
+    masks = BodyOutline(model.net).masks(poses, view, (0, 0, 640, 480))
+    for pose, mask in zip(poses, masks, strict=True):
+        reference = model.silhouette(pose, view, fins=False, level=0) > 0
+        ours = mask > 0
+        perimeter = cv2.arcLength(cv2.findContours(
+            reference.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)[0][0], True)
+        # At most a band of half a pixel along the boundary differs.
+        assert np.count_nonzero(reference ^ ours) < 0.5 * perimeter
+        assert abs(int(ours.sum()) - int(reference.sum())) < 0.03 * reference.sum()
