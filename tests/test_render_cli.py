@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 import pytest
 
-from aquarium.render.capture import video_writer, write_png
+from aquarium.media import video_writer, write_png
 
 
 def render(*args: str) -> subprocess.CompletedProcess:

@@ -9,8 +9,8 @@ Public surface::
     )
 """
 
+from aquarium.media import video_writer, write_png
 from aquarium.render.cameras import Camera, OrbitCamera, OrthoCamera
-from aquarium.render.capture import video_writer, write_png
 from aquarium.render.context import RenderTarget, check_gl_error, create_offscreen_context
 from aquarium.render.scene import Lighting, Scene
 

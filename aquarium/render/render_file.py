@@ -9,9 +9,9 @@ from typing import TextIO
 import numpy as np
 from tqdm import tqdm
 
+from aquarium.media import video_writer, write_png
 from aquarium.motion.swimmer import Swimmer
 from aquarium.render.cameras import Camera, OrbitCamera, OrthoCamera
-from aquarium.render.capture import video_writer, write_png
 from aquarium.render.context import RenderTarget, check_gl_error, create_offscreen_context
 from aquarium.render.scene import Scene
 from aquarium.tank import DEFAULT_TANK, Tank

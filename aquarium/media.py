@@ -1,4 +1,5 @@
-"""Writing rendered frames: PNG screenshots and MP4 videos, atomically.
+"""Writing image and video files: PNG screenshots and MP4 videos, atomically (no GL here, so the
+renderer and the extractor share it).
 
 PNG goes through OpenCV (its PNG encoder is deterministic: the same pixels give the same
 bytes). MP4 is H.264 through the ffmpeg that imageio-ffmpeg carries where it is available,
