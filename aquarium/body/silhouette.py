@@ -128,6 +128,18 @@ class BodyOutline:
             axis=1,
         ).reshape(4 * sections, 13)
 
+    def scaled(self, width: float = 1.0, height: float = 1.0) -> BodyOutline:
+        """The outline of the same body ``width`` times as wide and ``height`` times as tall
+        (the ring half-axes are linear in the profiles, so this is exact and needs no new
+        net fit)."""
+        out = object.__new__(BodyOutline)
+        out.net, out.u = self.net, self.u
+        rows = self._map.reshape(len(self.u), 4, 13).copy()
+        rows[:, 2] *= width
+        rows[:, 3] *= height
+        out._map = rows.reshape(-1, 13)
+        return out
+
     @property
     def n_points(self) -> int:
         """Vertices of one outline polygon."""

@@ -1,0 +1,98 @@
+"""Model calibration (paper 3.2.3, and beyond it the width profile): the filmed fish's
+:class:`FishShape` from its top-view midline and widths and its side-view thickness.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import scipy.optimize
+
+from aquarium.body.shape import FishShape, profile
+
+TAIL_SHARE = 0.1  # the end of the midline whose width is taken for the fin's (body_length_px)
+BODY_MARGIN_PX = 1.0  # the body is wider than that by at least this much
+HEIGHT_PERCENTILE = 90  # of the side blob's column thicknesses: robust to a fin's tip
+
+
+def body_length_px(arc: np.ndarray, widths: np.ndarray) -> float:
+    """Snout-to-joint-7 length (pixels) along a head-first midline with arc lengths (M,) and
+    full widths (M,) pixels.
+
+    Behind joint 7 a top view sees the caudal fin edge-on, a line of nearly constant width
+    (its forked tips may look wider). The body ends at the first point behind the widest one
+    that is no wider than that line (the median width of the midline's last
+    :data:`TAIL_SHARE`) plus :data:`BODY_MARGIN_PX`.
+    """
+    tail = widths[arc >= (1.0 - TAIL_SHARE) * arc[-1]]
+    widest = int(np.argmax(widths))
+    thin = np.flatnonzero(widths[widest:] <= np.median(tail) + BODY_MARGIN_PX)
+    return float(arc[widest + thin[0]]) if len(thin) else float(arc[-1])
+
+
+def fit_width_profile(stations: np.ndarray, widths: np.ndarray) -> tuple[float, float, float]:
+    """``(max_width, widest_at, peduncle_width)`` of :func:`aquarium.body.shape.profile` that
+    best fit full widths (M,) (any unit) at body stations (M,) in [0, 1] (robust loss: a
+    pectoral fin or a shadow widens a few stations)."""
+
+    def residual(x):
+        return x[0] * profile(stations, x[1], x[2]) - widths
+
+    start = [float(np.percentile(widths, 95)), 0.3, 0.3]
+    fit = scipy.optimize.least_squares(
+        residual, start, bounds=([1e-9, 0.05, 0.05], [np.inf, 0.8, 1.0]), loss="soft_l1",
+        f_scale=max(0.05 * start[0], 1e-9),
+    )
+    return float(fit.x[0]), float(fit.x[1]), float(fit.x[2])
+
+
+def calibrate_shape(
+    arc_px: np.ndarray,
+    widths_px: np.ndarray,
+    top_ppm: float,
+    side_thickness_px: np.ndarray | None = None,
+    side_ppm: float | None = None,
+) -> FishShape:
+    """The fish's shape from a head-first midline's arc lengths (M,) and full widths (M,) in
+    top-view pixels, and optionally the side blob's vertical thickness per column (C,) pixels.
+
+    Without a side view the height keeps the default proportion of the fitted length.
+    """
+    length_px = body_length_px(arc_px, widths_px)
+    on_body = arc_px <= length_px
+    stations = arc_px[on_body] / length_px
+    max_width, widest_at, peduncle = fit_width_profile(stations, widths_px[on_body])
+    length = length_px / top_ppm
+    height = None
+    if side_thickness_px is not None and len(side_thickness_px) and side_ppm:
+        height = float(np.percentile(side_thickness_px, HEIGHT_PERCENTILE)) / side_ppm
+    return FishShape(
+        length=length,
+        max_width=max_width / top_ppm,
+        max_height=height,
+        widest_at=widest_at,
+        peduncle_width=peduncle,
+    )
+
+
+def column_thickness(mask: np.ndarray) -> np.ndarray:
+    """Vertical thickness (C,) pixels of a blob (h, w) 0/1 in each column it occupies."""
+    counts = mask.sum(axis=0)
+    return counts[counts > 0].astype(np.float64)
+
+
+SIZE_FACTORS = np.linspace(0.6, 1.5, 10)  # candidate scalings of a measured width or height
+
+
+def refine_size(shape: FishShape, field: str, cost) -> FishShape:
+    """``shape`` with ``field`` ("max_width" or "max_height") rescaled by the factor of
+    :data:`SIZE_FACTORS` whose shape has the lowest ``cost(shape)``.
+
+    A blob's thickness measured directly counts the fins with the body (a dorsal and an anal
+    fin make a side view look far taller); the model's outline, fitted with a robust loss,
+    treats the fins as the outliers they are."""
+    base = getattr(shape, field)
+    candidates = [dataclasses.replace(shape, **{field: float(base * f)}) for f in SIZE_FACTORS]
+    costs = [cost(candidate) for candidate in candidates]
+    return candidates[int(np.argmin(costs))]

@@ -1,0 +1,171 @@
+"""The fish in one view of one frame (paper 3.3, step 1): background difference, threshold,
+morphological clean-up, the blob nearest the prediction, and the two distance images the fit
+samples along the model's outline.
+
+Every image here is greyscale uint8 (h, w); pixel coordinates follow OrthoView (col, row),
+a pixel's centre at +0.5, and boxes are ``(x0, y0, x1, y1)`` with x1, y1 exclusive.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+# A pixel is foreground when it differs from the background by this many noise deviations,
+# and by at least MIN_CONTRAST grey levels (compression noise is not Gaussian).
+NOISE_DEVIATIONS = 6.0
+MIN_CONTRAST = 10
+# A second blob at least this fraction of the chosen one's area makes the frame ambiguous.
+RIVAL_AREA = 0.5
+# Blobs smaller than this fraction of the expected fish area are noise.
+MIN_AREA_FRACTION = 0.25
+MIN_AREA = 12  # pixels, before the fish's area is known
+EDGE_BAND = 5  # Canny edges count only within this many pixels of the blob (others are scenery)
+FAR = 1e3  # distance (pixels) reported where an image has no edge at all
+
+
+def median_background(frames: np.ndarray) -> np.ndarray:
+    """Per-pixel temporal median (h, w) uint8 of sampled frames (n, h, w) uint8: a fish that
+    moves is absent from more than half of them."""
+    return np.median(frames, axis=0).astype(np.uint8)
+
+
+def noise_threshold(frame: np.ndarray, background: np.ndarray) -> int:
+    """The grey-level difference (int) above which a pixel is foreground, from the median
+    absolute difference of a whole frame (the fish is a small part of it)."""
+    diff = cv2.absdiff(frame, background)
+    sigma = 1.4826 * float(np.median(diff)) + 0.5  # +0.5: integer levels quantise the noise
+    return int(max(MIN_CONTRAST, round(NOISE_DEVIATIONS * sigma)))
+
+
+@dataclass(frozen=True)
+class Observation:
+    """The chosen blob of one view in a region of interest ``box`` of the frame.
+
+    Attributes
+    ----------
+    box : (x0, y0, x1, y1) of the region in the frame's pixels.
+    mask : (h, w) uint8 0/1, the blob.
+    sdf : (h, w) float32, signed distance to the blob's boundary (pixels, positive outside).
+    edges : (h, w) float32, distance to the nearest Canny edge near the blob (pixels).
+    area : pixels in the blob.
+    centroid : (2,) float64, the blob's centre in frame pixels (col, row).
+    """
+
+    box: tuple[int, int, int, int]
+    mask: np.ndarray
+    sdf: np.ndarray
+    edges: np.ndarray
+    area: int
+    centroid: np.ndarray
+
+
+@dataclass(frozen=True)
+class Lost:
+    """Why a view shows no usable fish in a frame: ``reason`` is a short phrase."""
+
+    reason: str
+
+
+def find_fish(
+    frame: np.ndarray,
+    background: np.ndarray,
+    threshold: int,
+    near: np.ndarray | None = None,
+    reach: float | None = None,
+    expected_area: float | None = None,
+    pad: int = 12,
+    prefer: np.ndarray | None = None,
+) -> Observation | Lost:
+    """The fish's blob in ``frame``: the one nearest ``near`` (2,) pixels, searched within
+    ``reach`` pixels of it (the whole frame when either is None; then the blob nearest
+    ``prefer`` (2,), else the largest).
+
+    Returns :class:`Lost` when no blob is large enough, when two comparable blobs compete,
+    or when the fish touches the frame's edge (part of it is out of view).
+    """
+    h, w = frame.shape
+    if near is None or reach is None:
+        prefer = near if prefer is None else prefer
+        near, window = None, (0, 0, w, h)
+    else:
+        x0, y0 = np.floor(np.asarray(near) - reach).astype(int)
+        x1, y1 = np.ceil(np.asarray(near) + reach).astype(int)
+        window = (max(x0, 0), max(y0, 0), min(x1, w), min(y1, h))
+        if window[2] - window[0] < 4 or window[3] - window[1] < 4:
+            return Lost("out of view")
+    wx0, wy0, wx1, wy1 = window
+    diff = cv2.absdiff(frame[wy0:wy1, wx0:wx1], background[wy0:wy1, wx0:wx1])
+    binary = (diff > threshold).astype(np.uint8)
+    # Opening removes isolated noise pixels; closing bridges a faint stripe across the body.
+    binary = cv2.morphologyEx(binary, cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
+    binary = cv2.morphologyEx(binary, cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8))
+    count, labels, stats, centroids = cv2.connectedComponentsWithStats(binary, connectivity=8)
+    areas = stats[1:, cv2.CC_STAT_AREA]
+    min_area = MIN_AREA if expected_area is None else MIN_AREA_FRACTION * expected_area
+    candidates = np.flatnonzero(areas >= min_area) + 1
+    if len(candidates) == 0:
+        return Lost("no fish")
+    centres = centroids[candidates] + (wx0, wy0) + 0.5
+    near = near if near is not None else prefer
+    if near is None:
+        order = np.argsort(-stats[candidates, cv2.CC_STAT_AREA])
+    else:
+        # Nearest by centroid, less half the blob's size, so a big blob near the point wins.
+        size = np.sqrt(stats[candidates, cv2.CC_STAT_AREA])
+        order = np.argsort(np.linalg.norm(centres - near, axis=1) - 0.5 * size)
+    if window != (0, 0, w, h):
+        x, y, bw, bh = (stats[candidates, i] for i in range(4))
+        cut = (x == 0) | (y == 0) | (x + bw == wx1 - wx0) | (y + bh == wy1 - wy0)
+        if cut.any():
+            # A blob runs out of the search window: look again in the whole frame.
+            return find_fish(frame, background, threshold, None, None, expected_area, pad,
+                             near)
+    chosen = candidates[order[0]]
+    area = int(stats[chosen, cv2.CC_STAT_AREA])
+    rivals = [c for c in candidates[order[1:]] if stats[c, cv2.CC_STAT_AREA] >= RIVAL_AREA * area]
+    if rivals:
+        return Lost("two blobs")
+    bx, by, bw, bh = stats[chosen, :4]
+    bx, by = bx + wx0, by + wy0
+    if bx == 0 or by == 0 or bx + bw == w or by + bh == h:
+        return Lost("touches the edge")
+    box = (max(bx - pad, 0), max(by - pad, 0), min(bx + bw + pad, w), min(by + bh + pad, h))
+    x0, y0, x1, y1 = box
+    # The padded box may reach past the search window; the blob itself lies inside it.
+    mask = np.zeros((y1 - y0, x1 - x0), np.uint8)
+    ix0, iy0, ix1, iy1 = max(x0, wx0), max(y0, wy0), min(x1, wx1), min(y1, wy1)
+    mask[iy0 - y0 : iy1 - y0, ix0 - x0 : ix1 - x0] = (
+        labels[iy0 - wy0 : iy1 - wy0, ix0 - wx0 : ix1 - wx0] == chosen
+    )
+    return Observation(
+        box=box,
+        mask=mask,
+        sdf=signed_distance(mask),
+        edges=edge_distance(frame[y0:y1, x0:x1], mask, threshold),
+        area=area,
+        centroid=centres[order[0]],
+    )
+
+
+def signed_distance(mask: np.ndarray) -> np.ndarray:
+    """(h, w) float32: distance (pixels) from each pixel centre to the mask's boundary,
+    positive outside, negative inside, about zero on the boundary."""
+    outside = cv2.distanceTransform(1 - mask, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+    inside = cv2.distanceTransform(mask, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+    return np.where(mask > 0, 0.5 - inside, outside - 0.5).astype(np.float32)
+
+
+def edge_distance(image: np.ndarray, mask: np.ndarray, threshold: int) -> np.ndarray:
+    """(h, w) float32: distance (pixels) to the nearest Canny edge of ``image`` within
+    :data:`EDGE_BAND` pixels of ``mask`` (edges of the scenery further away are ignored)."""
+    blurred = cv2.GaussianBlur(image, (3, 3), 0)
+    # Sobel magnitudes run about 4x the grey-level step across an edge.
+    edges = cv2.Canny(blurred, 2 * threshold, 4 * threshold)
+    band = cv2.dilate(mask, np.ones((2 * EDGE_BAND + 1,) * 2, np.uint8))
+    edges = edges * band
+    if not edges.any():
+        return np.full(mask.shape, FAR, np.float32)
+    return cv2.distanceTransform((edges == 0).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)

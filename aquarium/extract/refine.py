@@ -1,0 +1,81 @@
+"""``--method fit``: all free pose parameters refined together by least squares on the
+distance-image residuals of :mod:`aquarium.extract.evaluation` (scipy ``least_squares``,
+trust region, a soft-L1 loss so that fins and mask defects do not dominate).
+
+The Jacobian is a forward difference whose perturbed poses are evaluated as one batch, so an
+iteration costs one vectorised outline evaluation, not one per parameter.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.optimize
+
+from aquarium.body.silhouette import BodyOutline
+from aquarium.extract.evaluation import ViewData, residuals
+from aquarium.pose import A0, GX, GZ, RZ
+
+ROBUST_SCALE_PX = 1.0  # residuals beyond about a pixel count linearly (fins, mask defects)
+STEP = 0.05  # forward-difference step in scaled units (about a twentieth of a pixel)
+MAX_EVALUATIONS = 25
+ANGLE_LIMIT = 1.3  # radians: bends and pitch stay within ±75° (a fish folds no further)
+
+
+def robust_cost(values: np.ndarray) -> np.ndarray:
+    """The soft-L1 cost (K,) that :func:`refine_pose` minimises, for residuals (K, R)."""
+    z = (values / ROBUST_SCALE_PX) ** 2
+    return 2 * ROBUST_SCALE_PX**2 * (np.sqrt(1 + z) - 1).sum(axis=-1)
+
+
+def parameter_scale(ppm: float, length: float) -> np.ndarray:
+    """(9,) size of one scaled unit per parameter: one pixel of G, or the turn that moves a
+    point a quarter body length away by one pixel."""
+    angle = 1.0 / (0.25 * length * ppm)
+    return np.array([1.0 / ppm] * 3 + [angle] * 6)
+
+
+def refine_pose(
+    outline: BodyOutline,
+    start: np.ndarray,
+    views: list[ViewData],
+    length: float,
+    free: np.ndarray,
+    ppm: float,
+) -> np.ndarray:
+    """The pose (9,) radians that minimises the residuals from ``start`` (9,), changing only
+    the parameters where ``free`` (9,) bool is True."""
+    free = np.asarray(free, dtype=bool)
+    scale = parameter_scale(ppm, length)[free]
+    base = np.asarray(start, dtype=np.float64)
+
+    def poses_of(x: np.ndarray) -> np.ndarray:
+        poses = np.tile(base, (len(x), 1))
+        poses[:, free] = x * scale
+        return poses
+
+    def fun(x: np.ndarray) -> np.ndarray:
+        return residuals(outline, poses_of(x[None]), views, length)[0]
+
+    def jac(x: np.ndarray) -> np.ndarray:
+        batch = np.concatenate([x[None], x[None] + STEP * np.eye(len(x))])
+        values = residuals(outline, poses_of(batch), views, length)
+        return ((values[1:] - values[0]) / STEP).T
+
+    low = np.full(9, -np.inf)
+    high = np.full(9, np.inf)
+    low[RZ:], high[RZ:] = -ANGLE_LIMIT, ANGLE_LIMIT
+    x0 = base[free] / scale
+    lower, upper = low[free] / scale, high[free] / scale
+    x0 = np.clip(x0, lower + 1e-9, upper - 1e-9)
+    fit = scipy.optimize.least_squares(
+        fun, x0, jac=jac, bounds=(lower, upper), loss="soft_l1", f_scale=ROBUST_SCALE_PX,
+        max_nfev=MAX_EVALUATIONS, x_scale=1.0, xtol=1e-3, ftol=1e-4,
+    )
+    return poses_of(fit.x[None])[0]
+
+
+# Parameters a top view alone determines (DESIGN.md: gy at mid-height and rz = 0 otherwise).
+HORIZONTAL = np.zeros(9, dtype=bool)
+HORIZONTAL[[GX, GZ, 3]] = True
+HORIZONTAL[A0:] = True
+ALL = np.ones(9, dtype=bool)

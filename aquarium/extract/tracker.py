@@ -1,0 +1,492 @@
+"""The extractor's driver: two videos and a calibration in, one fitted pose per frame out.
+
+Per frame: predict the pose (constant velocity over the last two fitted frames), find the blob
+nearest the prediction in each view, fit (``fit``: least squares on all free parameters;
+``grid``: the paper's search), score it, and re-acquire from the blob's skeleton when the
+score is poor. A fish that is lost (no blob, two blobs, at the frame's edge) leaves a gap,
+never an invented pose; the next frame acquires it afresh. A run that swims tail first for
+a body length is a head/tail flip: it is turned round and refitted. Finally a short
+Savitzky–Golay smoother (cubic, so tail beats keep their amplitude) runs over each run.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import cv2
+import numpy as np
+import scipy.signal
+
+from aquarium.body.net import BodyNet
+from aquarium.body.shape import FishShape
+from aquarium.body.silhouette import BodyOutline
+from aquarium.body.skeleton import joint_positions
+from aquarium.errors import AquariumError
+from aquarium.extract import bodyfit, midline
+from aquarium.extract.calibration import Calibration
+from aquarium.extract.evaluation import ViewData, residuals, score
+from aquarium.extract.foreground import (
+    Lost,
+    Observation,
+    find_fish,
+    median_background,
+    noise_threshold,
+)
+from aquarium.extract.grid import grid_search
+from aquarium.extract.refine import ALL, HORIZONTAL, refine_pose, robust_cost
+from aquarium.extract.video import VideoReader
+from aquarium.pose import A0, GY, RY, RZ, wrap_angle
+
+BACKGROUND_SAMPLES = 25
+ACQUIRE_FRAMES = 10  # no fish in this many first frames: the input is refused
+MOTION_GAIN = 4  # a frame's blob motion times this votes for the head end (a few frames' worth)
+POOR_SCORE = 0.45  # 1 - IoU above which a fit is re-acquired from the skeleton
+SEARCH_REACH = 0.9  # the blob is searched within this many body lengths of the prediction
+FLIP_WINDOW = 12  # frames over which a run's motion is checked for swimming tail first
+FLIP_DISTANCE = 0.5  # body lengths moved tail first over the window that reveal a flip
+SMOOTH_WINDOW, SMOOTH_ORDER = 5, 3
+
+
+@dataclass
+class Extraction:
+    """The result of :func:`extract_poses`.
+
+    Attributes
+    ----------
+    frames : (N,) int64 video frame indices of the fitted frames (the first frame is 0).
+    poses : (N, 9) float64 radians.
+    scores : (N,) float64, ``1 - IoU`` of model and blob averaged over the views.
+    lost : (M,) int64 frame indices where the fish was lost.
+    shape : the calibrated body.
+    fps : the videos' frame rate.
+    top_only : True when no side view was given (gy at mid-height, rz = 0).
+    method : "fit" or "grid".
+    flips_corrected, reacquired : how often a head/tail flip was turned round and how often
+        the track was acquired again after a loss or a poor fit.
+    lost_reasons : reason -> number of frames.
+    warnings : one-line warnings (e.g. the videos' frame counts differ).
+    """
+
+    frames: np.ndarray
+    poses: np.ndarray
+    scores: np.ndarray
+    lost: np.ndarray
+    shape: FishShape
+    fps: float
+    top_only: bool
+    method: str
+    flips_corrected: int = 0
+    reacquired: int = 0
+    lost_reasons: dict[str, int] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+
+
+def read_background(path: Path, size: tuple[int, int]) -> np.ndarray:
+    """A background image as greyscale (h, w) uint8; wrong size or unreadable: one line."""
+    if not Path(path).is_file():
+        raise AquariumError(f"{path}: no such file")
+    image = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+    if image is None:
+        raise AquariumError(f"{path}: not an image OpenCV can read")
+    if (image.shape[1], image.shape[0]) != tuple(size):
+        raise AquariumError(
+            f"{path}: is {image.shape[1]}x{image.shape[0]}, the video is {size[0]}x{size[1]}"
+        )
+    return image
+
+
+@dataclass
+class _View:
+    """One input video with its calibration, background and threshold."""
+
+    name: str
+    reader: VideoReader
+    view: object
+    background: np.ndarray | None = None
+    threshold: int = 0
+
+    def observe(self, frame, near=None, reach=None, area=None) -> Observation | Lost:
+        return find_fish(frame, self.background, self.threshold, near, reach, area)
+
+
+def open_views(
+    top: Path, side: Path | None, calibration: Calibration
+) -> tuple[_View, _View | None, list[str]]:
+    """The readers, checked against each other and the calibration."""
+    warnings = []
+    views = [_View("top", VideoReader(top), calibration.top)]
+    if side is not None:
+        if calibration.side is None:
+            raise AquariumError(f"{side}: the calibration has no side view for it")
+        views.append(_View("side", VideoReader(side), calibration.side))
+    for v in views:
+        if tuple(v.reader.size) != tuple(v.view.size):
+            raise AquariumError(
+                f"{v.reader.path}: is {v.reader.size[0]}x{v.reader.size[1]}, the calibration's "
+                f"{v.name} view is {v.view.size[0]}x{v.view.size[1]}"
+            )
+    if len(views) == 2:
+        a, b = views[0].reader, views[1].reader
+        if abs(a.fps - b.fps) > 1e-3 * a.fps:
+            raise AquariumError(
+                f"{b.path}: runs at {b.fps:g} fps, {a.path} at {a.fps:g} fps (they must match)"
+            )
+        if a.n_frames != b.n_frames:
+            warnings.append(
+                f"{a.path} has {a.n_frames} frames, {b.path} {b.n_frames}: "
+                f"using the first {min(a.n_frames, b.n_frames)}"
+            )
+    return views[0], (views[1] if len(views) == 2 else None), warnings
+
+
+class _Fitter:
+    """Pose fitting for one calibrated body (the shape is set once, at acquisition)."""
+
+    def __init__(self, top: _View, side: _View | None, method: str, tank_height: float):
+        self.top, self.side, self.method = top, side, method
+        self.free = ALL if side is not None else HORIZONTAL
+        self.mid_height = tank_height / 2
+        self.shape: FishShape | None = None
+        self.outline: BodyOutline | None = None
+
+    def set_shape(self, shape: FishShape) -> None:
+        self.shape = shape
+        self.outline = BodyOutline(BodyNet(shape))
+
+    def refine_shape(self, pose: np.ndarray, views: list[ViewData]) -> None:
+        """Width from the top view, height from the side, each the scale of the measured one
+        whose outline best fits the blob at ``pose`` (9,), refitted for each candidate."""
+        for size, data in (("max_width", views[:1]), ("max_height", views[1:])):
+            if not data:
+                continue
+
+            def cost(shape: FishShape, data=data) -> float:
+                outline = self.outline.scaled(
+                    shape.max_width / self.shape.max_width,
+                    shape.max_height / self.shape.max_height,
+                )
+                fitted = refine_pose(outline, pose, views, shape.length, self.free,
+                                     self.top.view.pixels_per_metre)
+                return float(robust_cost(residuals(outline, fitted[None], data, shape.length))[0])
+
+            self.set_shape(bodyfit.refine_size(self.shape, size, cost))
+
+    @property
+    def length_px(self) -> float:
+        return self.shape.length * self.top.view.pixels_per_metre
+
+    def views(self, obs_top: Observation, obs_side: Observation | None) -> list[ViewData]:
+        out = [ViewData(self.top.view, obs_top)]
+        if obs_side is not None:
+            out.append(ViewData(self.side.view, obs_side))
+        return out
+
+    def fit(self, start: np.ndarray, views: list[ViewData]) -> tuple[np.ndarray, float]:
+        if self.side is None:
+            start = start.copy()
+            start[GY], start[RZ] = self.mid_height, 0.0
+        if self.method == "grid":
+            pose = grid_search(
+                self.outline, start, views[0], views[1] if len(views) > 1 else None,
+                self.shape.length,
+            )
+        else:
+            pose = refine_pose(
+                self.outline, start, views, self.shape.length, self.free,
+                self.top.view.pixels_per_metre,
+            )
+        pose[RY] = wrap_angle(pose[RY])
+        return pose, score(self.outline, pose, views, self.shape.length)
+
+    def midline_of(self, obs: Observation) -> tuple[np.ndarray, np.ndarray]:
+        """The blob's skeleton path (M, 2) in frame pixels and its widths (M,)."""
+        path = midline.skeleton_path(obs.mask)
+        widths = midline.widths_along(obs.mask, path)
+        return path + obs.box[:2], widths
+
+    def side_height(self, obs_side: Observation | None) -> float:
+        """World y (m) of the side blob's centre, or mid-height without one."""
+        if obs_side is None:
+            return self.mid_height
+        matrix, offset = self.side.view.affine
+        return float((obs_side.centroid[1] - offset[1]) / matrix[1, 1])
+
+    def candidates(self, path: np.ndarray, gy: float) -> list[np.ndarray]:
+        """Both head-end readings of a skeleton path (head at its start first)."""
+        world = midline.top_pixels_to_world(self.top.view, path)
+        return [
+            midline.pose_from_midline(world, self.shape.length, gy),
+            midline.pose_from_midline(world[::-1], self.shape.length, gy),
+        ]
+
+
+def flip_pose(pose: np.ndarray, length: float) -> np.ndarray:
+    """The pose (9,) of the same midline read the other way round (snout at joint 7)."""
+    joints = joint_positions(pose[None], length)[0]  # (6, 3)
+    pose = midline.pose_from_midline(joints[::-1][:, [0, 2]], length, pose[GY], -pose[RZ])
+    return pose
+
+
+def _predict(history: list[np.ndarray]) -> np.ndarray:
+    """Constant-velocity prediction (9,) of G, heading and pitch from the last two poses of a
+    run (the last alone when it is the run's first). Bends start from the last frame's: a
+    tail beat reverses within a few frames, and extrapolating it overshoots into the mirror
+    image's basin (measured on beating test clips: bend RMSE 11° extrapolated, 7° held)."""
+    prediction = history[-1].copy()
+    if len(history) >= 2:
+        step = history[-1][:A0] - history[-2][:A0]
+        step[RY] = wrap_angle(step[RY])
+        prediction[:A0] += step
+    return prediction
+
+
+def smooth_runs(frames: np.ndarray, poses: np.ndarray) -> np.ndarray:
+    """Poses (N, 9) smoothed by a cubic Savitzky–Golay filter over each run of consecutive
+    frames long enough for it; the heading is unwrapped first. A cubic over 5 frames passes a
+    beat of 6 frames a period with most of its amplitude (a low-pass would flatten it)."""
+    out = poses.copy()
+    breaks = np.flatnonzero(np.diff(frames) != 1) + 1
+    for run in np.split(np.arange(len(frames)), breaks):
+        if len(run) < SMOOTH_WINDOW:
+            continue
+        values = poses[run].copy()
+        values[:, RY] = np.unwrap(values[:, RY])
+        values = scipy.signal.savgol_filter(values, SMOOTH_WINDOW, SMOOTH_ORDER, axis=0)
+        values[:, RY] = wrap_angle(values[:, RY])
+        out[run] = values
+    return out
+
+
+def extract_poses(
+    top: Path,
+    side: Path | None,
+    calibration: Calibration,
+    *,
+    method: str = "fit",
+    start: int = 0,
+    frames: int | None = None,
+    background_top: Path | None = None,
+    background_side: Path | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> Extraction:
+    """Fit the body model to every frame of ``top`` (and ``side``) from frame ``start`` on,
+    ``frames`` frames at most (all by default).
+
+    ``progress`` is called with the number of frames done after each frame. Bad input (a
+    missing or unreadable video, frame rates that differ, a calibration that does not fit the
+    videos, no fish in the first frames) raises one-line :class:`AquariumError`.
+    """
+    if method not in ("fit", "grid"):
+        raise AquariumError(f"--method: expected fit or grid, got {method!r}")
+    top_view, side_view, warnings = open_views(top, side, calibration)
+    views = [v for v in (top_view, side_view) if v is not None]
+    total = min(v.reader.n_frames for v in views)
+    if start >= total:
+        raise AquariumError(f"--start {start}: the video has {total} frames")
+    count = total - start if frames is None else min(frames, total - start)
+    for v, given in zip(views, (background_top, background_side), strict=False):
+        if given is not None:
+            v.background = read_background(given, v.reader.size)
+        else:
+            # From the whole video: over a short range a slow fish would stay in the median.
+            v.background = median_background(v.reader.sample(0, total, BACKGROUND_SAMPLES))
+    streams = [v.reader.frames(start, count) for v in views]
+    fitter = _Fitter(top_view, side_view, method, calibration.tank.height)
+    state = _Track(fitter)
+    for i, pair in enumerate(zip(*streams, strict=False)):
+        if i == 0:
+            for v, frame in zip(views, pair, strict=False):
+                v.threshold = noise_threshold(frame, v.background)
+        state.step(start + i, pair[0], pair[1] if side_view else None)
+        if progress is not None:
+            progress(i + 1)
+        if fitter.shape is None and i + 1 >= ACQUIRE_FRAMES:
+            seen = ", ".join(f"{k} {n}" for k, n in state.reasons.items())
+            raise AquariumError(
+                f"{top}: no fish found in the first {ACQUIRE_FRAMES} frames from frame {start}"
+                f" ({seen})"
+            )
+    if fitter.shape is None:
+        raise AquariumError(f"{top}: no fish found from frame {start} on")
+    fitted = np.array(state.frames, dtype=np.int64)
+    poses = np.array(state.poses).reshape(-1, 9)
+    if len(poses):
+        poses = smooth_runs(fitted, poses)
+        if side_view is None:
+            poses[:, GY], poses[:, RZ] = fitter.mid_height, 0.0
+    return Extraction(
+        frames=fitted,
+        poses=poses,
+        scores=np.array(state.scores),
+        lost=np.array(state.lost, dtype=np.int64),
+        shape=fitter.shape,
+        fps=top_view.reader.fps,
+        top_only=side_view is None,
+        method=method,
+        flips_corrected=state.flips,
+        reacquired=state.reacquired,
+        lost_reasons=dict(state.reasons),
+        warnings=warnings,
+    )
+
+
+class _Track:
+    """The tracking state across frames: the current run, the record, the counters."""
+
+    def __init__(self, fitter: _Fitter):
+        self.fitter = fitter
+        self.frames: list[int] = []
+        self.poses: list[np.ndarray] = []
+        self.scores: list[float] = []
+        self.lost: list[int] = []
+        self.reasons: Counter = Counter()
+        self.run: list[np.ndarray] = []  # poses of the current run
+        self.flips = 0
+        self.reacquired = 0
+        self.previous_top: Observation | None = None  # the last frame's blob (motion vote)
+        self.last_heading: tuple[int, float] | None = None  # (frame, ry) of the last fit
+
+    def lose(self, frame: int, reason: str) -> None:
+        self.lost.append(frame)
+        self.reasons[reason] += 1
+        self.run = []
+
+    def step(self, frame: int, image_top: np.ndarray, image_side: np.ndarray | None) -> None:
+        fitter = self.fitter
+        if not self.run:
+            self.acquire(frame, image_top, image_side)
+            return
+        prediction = _predict(self.run)
+        reach = SEARCH_REACH * fitter.length_px
+        area = self.expected_area
+        near_top = fitter.top.view.project(prediction[:3])
+        obs_top = fitter.top.observe(image_top, near_top, reach, area)
+        obs_side = None
+        if image_side is not None:
+            near_side = fitter.side.view.project(prediction[:3])
+            obs_side = fitter.side.observe(image_side, near_side, reach)
+        for obs in (obs_top, obs_side):
+            if isinstance(obs, Lost):
+                self.lose(frame, obs.reason)
+                return
+        views = fitter.views(obs_top, obs_side)
+        pose, quality = fitter.fit(prediction, views)
+        if quality > POOR_SCORE:
+            pose, quality = self.best_restart(obs_top, obs_side, views, pose, quality)
+        self.record(frame, pose, quality, obs_top)
+        self.check_flip(views)
+
+    @property
+    def expected_area(self) -> float:
+        shape = self.fitter.shape
+        ppm = self.fitter.top.view.pixels_per_metre
+        return 0.6 * shape.length * shape.max_width * ppm**2  # a profile fills ~60 % of L × W
+
+    def best_restart(self, obs_top, obs_side, views, pose, quality):
+        """Fits from both readings of the blob's skeleton; the best of them and ``pose``."""
+        path, _ = self.fitter.midline_of(obs_top)
+        if len(path) < 3:
+            return pose, quality
+        gy = self.fitter.side_height(obs_side)
+        best = (pose, quality)
+        for candidate in self.fitter.candidates(path, gy):
+            fitted = self.fitter.fit(candidate, views)
+            if fitted[1] < best[1]:
+                best = fitted
+        if best[1] < quality:
+            self.reacquired += 1
+        return best
+
+    def acquire(self, frame: int, image_top, image_side) -> None:
+        """Find the fish in the whole frame and start a run (calibrating the body the first
+        time)."""
+        fitter = self.fitter
+        area = None if fitter.shape is None else self.expected_area
+        obs_top = fitter.top.observe(image_top, area=area)
+        if isinstance(obs_top, Lost):
+            self.lose(frame, obs_top.reason)
+            self.previous_top = None
+            return
+        obs_side = None
+        if image_side is not None:
+            # One fish: the side blob at the top blob's column.
+            matrix, offset = fitter.top.view.affine
+            x = (obs_top.centroid[0] - offset[0]) / matrix[0, 0]
+            near = fitter.side.view.project(np.array([x, fitter.mid_height, 0.0]))
+            obs_side = fitter.side.observe(image_side, near)
+            if isinstance(obs_side, Lost):
+                self.lose(frame, obs_side.reason)
+                self.previous_top = obs_top
+                return
+        path, widths = fitter.midline_of(obs_top)
+        if len(path) < 3:
+            self.lose(frame, "no fish")
+            return
+        vote = midline.head_vote(path, widths, self.motion(obs_top))
+        if fitter.shape is None:
+            if vote < 0:
+                path, widths = path[::-1], widths[::-1]
+            side_thickness = None
+            if obs_side is not None:
+                side_thickness = bodyfit.column_thickness(obs_side.mask)
+            fitter.set_shape(
+                bodyfit.calibrate_shape(
+                    midline.arc_length(path), widths, fitter.top.view.pixels_per_metre,
+                    side_thickness, None if fitter.side is None
+                    else fitter.side.view.pixels_per_metre,
+                )
+            )
+            vote = 1.0
+        else:
+            self.reacquired += 1
+        views = fitter.views(obs_top, obs_side)
+        gy = fitter.side_height(obs_side)
+        if not self.frames:
+            fitter.refine_shape(fitter.candidates(path, gy)[0], views)
+        head_first, tail_first = fitter.candidates(path, gy)
+        if self.last_heading is not None and frame - self.last_heading[0] <= FLIP_WINDOW:
+            # A short loss: the heading continues (a fish does not turn round in a blink).
+            turn = abs(wrap_angle(head_first[RY] - self.last_heading[1]))
+            vote += 2.0 * (np.cos(turn) if np.isfinite(turn) else 0.0)
+        pose, quality = fitter.fit(head_first if vote >= 0 else tail_first, views)
+        self.record(frame, pose, quality, obs_top)
+
+    def motion(self, obs_top: Observation) -> np.ndarray | None:
+        """The blob's displacement (2,) pixels since the previous frame, if there was one."""
+        if self.previous_top is None:
+            return None
+        return (obs_top.centroid - self.previous_top.centroid) * MOTION_GAIN
+
+    def record(self, frame: int, pose: np.ndarray, quality: float, obs_top) -> None:
+        self.frames.append(frame)
+        self.poses.append(pose)
+        self.scores.append(quality)
+        self.run.append(pose)
+        self.previous_top = obs_top
+        self.last_heading = (frame, float(pose[RY]))
+
+    def check_flip(self, views: list[ViewData]) -> None:
+        """Turn the run round when its fish has been swimming tail first (fish swim head
+        first): refit the current frame flipped and re-read the run's earlier poses."""
+        run = self.run
+        if len(run) < FLIP_WINDOW:
+            return
+        first, last = run[-FLIP_WINDOW], run[-1]
+        heading = np.array([np.cos(last[RY]), -np.sin(last[RY])])  # (x, z) facing direction
+        moved = np.dot((last - first)[[0, 2]], heading)
+        if moved > -FLIP_DISTANCE * self.fitter.shape.length:
+            return
+        length = self.fitter.shape.length
+        flipped, quality = self.fitter.fit(flip_pose(last, length), views)
+        if quality > self.scores[-1] + 0.1:
+            return
+        self.flips += 1
+        n = len(run)
+        for k in range(1, n):
+            self.poses[-1 - k] = flip_pose(self.poses[-1 - k], length)
+        self.poses[-1], self.scores[-1] = flipped, quality
+        self.run = self.poses[-n:]
+        self.last_heading = (self.frames[-1], float(flipped[RY]))
