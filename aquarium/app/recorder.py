@@ -5,7 +5,7 @@ asks GL to copy the framebuffer into one of a small ring of ``ctx.buffer`` s (a 
 buffer: on a GPU the copy runs without stalling the frame); the buffer is read out on the next
 ``capture``, one frame later, when the copy is done, and its bytes go to a writer thread that
 flips the rows (GL's are bottom-up), drops alpha and feeds
-:func:`aquarium.render.capture.video_writer` (H.264, written to a temporary file that is
+:func:`aquarium.media.video_writer` (H.264, written to a temporary file that is
 renamed into place when the video is complete). Only bytes cross threads: every GL call stays
 on the thread that owns the context.
 
@@ -32,7 +32,7 @@ import numpy as np
 
 from aquarium.errors import AquariumError
 from aquarium.fileio import check_writable
-from aquarium.render.capture import video_writer, write_png
+from aquarium.media import video_writer, write_png
 
 _STOP = object()  # tells the writer thread that no more frames come
 _POLL_S = 0.1  # how often a waiting capture checks that the writer is still alive
