@@ -126,11 +126,12 @@ def test_frames_exits_zero_and_no_display_is_one_line(display, tmp_path):
     assert done.returncode == 0, done.stderr
     env.pop("DISPLAY")
     env.pop("WAYLAND_DISPLAY", None)
-    done = subprocess.run([sys.executable, "-m", "aquarium.cli", "app", "--frames", "5"],
-                          env=env, capture_output=True, text=True, timeout=120)
-    assert done.returncode == 2
-    lines = done.stderr.strip().splitlines()
-    assert len(lines) == 1 and "no display" in lines[0] and "aquarium render" in lines[0]
+    for command in (["app", "--frames", "5"], []):  # plain `aquarium` is `aquarium app`
+        done = subprocess.run([sys.executable, "-m", "aquarium.cli", *command], env=env,
+                              capture_output=True, text=True, timeout=120)
+        assert done.returncode == 2
+        lines = done.stderr.strip().splitlines()
+        assert len(lines) == 1 and "no display" in lines[0] and "aquarium render" in lines[0]
 
 
 def test_ctrl_c_completes_the_recording_and_the_pose_log(display, tmp_path):

@@ -92,6 +92,7 @@ class AquariumApp:
         self.recorder = None  # a VideoRecorder while recording
         self.stats = FrameStats()
         self._interrupted = False
+        self._screenshot_pending = False  # P or the button: written after this frame's draw
         self._looks_key: tuple | None = None
         self._drawn_poses = np.zeros((0, 9))
 
@@ -281,8 +282,6 @@ class AquariumApp:
             self.scene.set_options(fog=self.ui.fog, glass=self.ui.glass)
         else:
             raise ValueError(f"unknown command {name!r}")
-
-    _screenshot_pending = False
 
     def _capture(self) -> None:
         """Screenshot and recording read the target (the 3D view; with the panel when the
