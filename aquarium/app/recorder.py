@@ -10,10 +10,10 @@ flips the rows (GL's are bottom-up), drops alpha and feeds
 renamed into place when the video is complete). Only host arrays cross threads: every GL call
 stays on the thread that owns the context.
 
-The app captures at the video's rate, not at the window's: :meth:`VideoRecorder.frame_due`
-says whether the clock the caller goes by (wall or simulation time) has reached the next
-video frame, so a window drawing 60 or 300 frames a second still gives a video that plays in
-real time, and the encoder (libx264's ``veryfast`` preset) has less to do.
+:meth:`VideoRecorder.frame_due` says whether the clock the caller goes by (wall or simulation
+time) has reached the next video frame: capturing only then, a window drawing 60 or 300
+frames a second still gives a video that plays in real time, and the encoder (libx264's
+``veryfast`` preset) has less to do.
 
 Frames are never dropped. What may wait for the encoder is bounded (``queue_frames``); when
 the encoder falls behind, ``capture`` waits for it, so the video holds every captured frame at
