@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from aquarium.app import recorder as recorder_module
-from aquarium.app.recorder import VideoRecorder, screenshot_name, write_screenshot
+from aquarium.app.recorder import VideoRecorder, fit_inside, screenshot_name, write_screenshot
 from aquarium.errors import AquariumError
 from aquarium.render.context import RenderTarget
 
@@ -33,7 +33,7 @@ def top_colour(k: int) -> tuple[int, int, int]:
 def draw_pattern(target: RenderTarget, k: int) -> None:
     """Frame ``k``: the top half (GL y up: the upper viewport) in ``top_colour(k)``, the
     bottom half in BOTTOM."""
-    w, h = SIZE
+    w, h = target.size
     fb = target.framebuffer
     fb.use()
     fb.clear(*(c / 255 for c in BOTTOM), 1.0, viewport=(0, 0, w, h // 2))
@@ -218,15 +218,38 @@ def test_frames_fall_due_at_the_video_rate_whatever_the_window_rate(ctx, target,
     assert len(read_video(tmp_path / "paced.mp4")) == int(FPS * seconds)
 
 
-def test_a_framebuffer_of_another_size_is_refused(ctx, tmp_path):
-    other = RenderTarget(ctx, (SIZE[0] + 2, SIZE[1]))
-    recorder = VideoRecorder(ctx, SIZE, tmp_path / "v.mp4", FPS)
+def test_frames_of_another_size_are_scaled_inside_the_video_centred_on_black(ctx, tmp_path):
+    # The window resized while recording: narrower (bars left and right), then twice as big.
+    narrow = RenderTarget(ctx, (SIZE[0] // 2, SIZE[1]))
+    big = RenderTarget(ctx, (2 * SIZE[0], 2 * SIZE[1]))
+    same = RenderTarget(ctx, SIZE)
+    path = tmp_path / "resized.mp4"
+    recorder = VideoRecorder(ctx, SIZE, path, FPS)
     try:
-        with pytest.raises(ValueError, match="98x64"):
-            recorder.capture(other.framebuffer)
-    finally:
+        for k, target in enumerate([same, narrow, narrow, big, big, same]):
+            draw_pattern(target, k)
+            recorder.capture(target.framebuffer)
         recorder.stop()
-        other.release()
+    finally:
+        for target in (narrow, big, same):
+            target.release()
+    frames = read_video(path)
+    assert len(frames) == 6 and all(f.shape == (SIZE[1], SIZE[0], 3) for f in frames)
+    w, h = SIZE
+    for k, frame in enumerate(frames):
+        picture = frame[:, w // 4: 3 * w // 4] if k in (1, 2) else frame
+        assert np.abs(centre_of(picture[: h // 2]) - top_colour(k)).max() <= CODEC_TOLERANCE
+        assert np.abs(centre_of(picture[h // 2:]) - BOTTOM).max() <= CODEC_TOLERANCE
+    for frame in frames[1:3]:  # the bars, away from the picture's edge
+        bars = np.concatenate([frame[:, : w // 4 - 4], frame[:, 3 * w // 4 + 4:]])
+        assert bars.max() <= CODEC_TOLERANCE
+
+
+def test_fit_inside_keeps_the_aspect_and_centres():
+    rgb = np.full((10, 40, 3), 200, dtype=np.uint8)  # 4:1 into 20x20: 20x5, rows 7..11
+    frame = fit_inside(rgb, (20, 20))
+    assert frame.shape == (20, 20, 3)
+    assert (frame[7:12] == 200).all() and (frame[:7] == 0).all() and (frame[12:] == 0).all()
 
 
 def test_a_recording_into_a_missing_folder_fails_in_one_line(ctx, tmp_path):

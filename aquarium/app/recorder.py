@@ -34,6 +34,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+import cv2
 import moderngl
 import numpy as np
 
@@ -52,7 +53,8 @@ class VideoRecorder:
     Parameters
     ----------
     ctx : the GL context the frames are drawn in (its thread calls ``capture`` and ``stop``).
-    size : (width, height) pixels of every captured framebuffer.
+    size : (width, height) pixels of the video. A framebuffer of another size (the window was
+        resized while recording) is scaled to fit inside it, centred on black.
     path : the .mp4 to write; it appears only when :meth:`stop` has completed it.
     fps : the video's frame rate.
     ring : pixel buffers in the GL ring (2 is enough for a one-frame delay).
@@ -89,7 +91,9 @@ class VideoRecorder:
         self.stall_seconds = 0.0
         self.codec: str | None = None
         self._free = [ctx.buffer(reserve=width * height * 4) for _ in range(max(2, ring))]
-        self._in_flight: collections.deque[moderngl.Buffer] = collections.deque()
+        # Buffers holding a frame (and its size) that GL may still be copying.
+        self._in_flight: collections.deque[tuple[moderngl.Buffer, tuple[int, int]]] = (
+            collections.deque())
         # Host copies go round: main thread fills one from a GL buffer, the writer encodes it
         # and hands it back. Reusing them spares a 4-bytes-a-pixel allocation every frame, and
         # their number bounds what may wait for the encoder.
@@ -123,19 +127,19 @@ class VideoRecorder:
         return seconds * self.fps >= self.frames_captured
 
     def capture(self, framebuffer: moderngl.Framebuffer) -> None:
-        """Take this frame of ``framebuffer`` (colour attachment 0, single-sampled, of
-        :attr:`size`). The previous frame's pixels are handed to the writer now."""
+        """Take this frame of ``framebuffer`` (colour attachment 0, single-sampled). The
+        previous frame's pixels are handed to the writer now."""
         if self._stopped:
             raise RuntimeError("capture after stop")
         self._raise_writer_error()
-        if tuple(framebuffer.size) != self.size:
-            raise ValueError(f"framebuffer is {framebuffer.size[0]}x{framebuffer.size[1]}, "
-                             f"the video {self.size[0]}x{self.size[1]}")
         while self._in_flight:  # last frame's copy is done by now: hand it over first
-            self._hand_over(self._in_flight.popleft())
+            self._hand_over(*self._in_flight.popleft())
+        size = (int(framebuffer.size[0]), int(framebuffer.size[1]))
         buffer = self._free.pop()
-        framebuffer.read_into(buffer, viewport=(0, 0, *self.size), components=4, alignment=1)
-        self._in_flight.append(buffer)
+        if buffer.size < size[0] * size[1] * 4:
+            buffer.orphan(size[0] * size[1] * 4)  # a larger window: a larger store
+        framebuffer.read_into(buffer, viewport=(0, 0, *size), components=4, alignment=1)
+        self._in_flight.append((buffer, size))
         self.frames_captured += 1
 
     def stop(self) -> Path:
@@ -146,11 +150,11 @@ class VideoRecorder:
             self._stopped = True
             try:
                 while self._in_flight:
-                    self._hand_over(self._in_flight.popleft())
+                    self._hand_over(*self._in_flight.popleft())
             finally:
                 self._finish_writer()
                 atexit.unregister(self._stop_at_exit)
-                for buffer in (*self._free, *self._in_flight):
+                for buffer in (*self._free, *(b for b, _ in self._in_flight)):
                     buffer.release()
                 self._free.clear()
                 self._in_flight.clear()
@@ -159,9 +163,11 @@ class VideoRecorder:
 
     # -- main thread -----------------------------------------------------------------------
 
-    def _hand_over(self, buffer: moderngl.Buffer) -> None:
+    def _hand_over(self, buffer: moderngl.Buffer, size: tuple[int, int]) -> None:
         pixels = self._take_spare()
-        buffer.read_into(pixels)
+        if pixels.shape[:2] != (size[1], size[0]):
+            pixels = np.empty((size[1], size[0], 4), dtype=np.uint8)  # replaces the spare
+        buffer.read_into(pixels, size=pixels.nbytes)
         self._free.append(buffer)
         self._filled.put(pixels)
 
@@ -214,11 +220,27 @@ class VideoRecorder:
                               preset=preset) as out:
                 self.codec = out.codec
                 while (pixels := self._filled.get()) is not _STOP:
-                    out.write(pixels[::-1, :, :3])  # rows top first; the writer copies once
+                    rgb = pixels[::-1, :, :3]  # rows top first; the writer copies once
+                    out.write(rgb if rgb.shape[:2] == self.size[::-1] else
+                              fit_inside(rgb, self.size))
                     self.frames_written += 1
                     self._spare.put(pixels)
         except BaseException as err:  # handed to the GL thread, which raises it
             self._error = err
+
+
+def fit_inside(rgb: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """``rgb`` (H, W, 3) uint8 scaled, aspect kept, to fit inside ``size`` (width, height)
+    and centred on black: a (height, width, 3) uint8 frame."""
+    width, height = size
+    scale = min(width / rgb.shape[1], height / rgb.shape[0])
+    w = min(width, max(1, round(rgb.shape[1] * scale)))
+    h = min(height, max(1, round(rgb.shape[0] * scale)))
+    frame = np.zeros((height, width, 3), dtype=np.uint8)
+    top, left = (height - h) // 2, (width - w) // 2
+    interpolation = cv2.INTER_AREA if scale < 1 else cv2.INTER_LINEAR
+    frame[top:top + h, left:left + w] = cv2.resize(rgb, (w, h), interpolation=interpolation)
+    return frame
 
 
 def screenshot_name(now: dt.datetime) -> str:
