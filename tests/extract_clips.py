@@ -44,33 +44,41 @@ def frame_image(mask: np.ndarray, rng: np.random.Generator, contrast: float = 70
     return np.clip(image, 0, 255).astype(np.uint8)
 
 
-def swim_poses(n: int, length: float = 0.1, seed: int = 0) -> np.ndarray:
-    """A fish crossing the tank at 1.5 body lengths per second (30 fps), beating its tail
-    (a travelling wave of 5 frames a... 8 frames a period), slowly turning and climbing."""
+def swim_poses(n: int, length: float = 0.1, glide: int = 0) -> np.ndarray:
+    """A fish crossing the tank at 3 body lengths per second (30 fps), beating its tail (a
+    travelling wave, 8 frames a period), slowly turning and climbing; straight for the first
+    and last ``glide`` frames."""
     t = np.arange(n)
     poses = np.zeros((n, 9))
-    speed = 1.5 * length / 30
+    speed = 3.0 * length / 30  # fast enough to leave the median background in a second
     heading = 0.25 + 0.004 * t
     poses[:, 3] = heading
-    poses[:, 0] = -0.1 + np.cumsum(speed * np.cos(heading))
+    poses[:, 0] = -0.13 + np.cumsum(speed * np.cos(heading))
     poses[:, 2] = 0.03 - np.cumsum(speed * np.sin(heading))
     poses[:, 1] = 0.12 + 0.0004 * t
     poses[:, 4] = np.radians(8.0)
     phase = 2 * np.pi * t / 8.0
+    beating = (t >= glide) & (t < n - glide)
     for k in range(4):
-        poses[:, 5 + k] = np.radians(6.0 + 3.0 * k) * np.sin(phase - 0.8 * k)
+        poses[:, 5 + k] = np.radians(6.0 + 3.0 * k) * np.sin(phase - 0.8 * k) * beating
     return poses
+
+
+def write_video(path: Path, view: OrthoView, poses: np.ndarray, fish: FishModel | None,
+                fps: float = 30.0, seed: int = 0) -> None:
+    """One view of ``poses`` (N, 9) as an H.264 file (no fish at all for ``fish`` None)."""
+    rng = np.random.default_rng(seed)
+    with video_writer(path, view.size, fps) as writer:
+        for pose in poses:
+            mask = fish.silhouette(pose, view) if fish is not None else np.zeros(view.size[::-1])
+            writer.write(np.repeat(frame_image(mask, rng)[..., None], 3, axis=2))
 
 
 def write_clip(folder: Path, poses: np.ndarray, fish: FishModel, seed: int = 0) -> dict:
     """top.mp4, side.mp4 and calib.json of ``poses`` (N, 9) in ``folder``; their paths."""
-    rng = np.random.default_rng(seed)
     calib = calibration()
     paths = {"top": folder / "top.mp4", "side": folder / "side.mp4", "calib": folder / "calib.json"}
     for which, view in (("top", calib.top), ("side", calib.side)):
-        with video_writer(paths[which], SIZE, 30.0) as writer:
-            for pose in poses:
-                grey = frame_image(fish.silhouette(pose, view), rng)
-                writer.write(np.repeat(grey[..., None], 3, axis=2))
+        write_video(paths[which], view, poses, fish, seed=seed)
     write_calibration(paths["calib"], calib)
     return paths

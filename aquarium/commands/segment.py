@@ -3,15 +3,19 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 
+from aquarium.body.shape_file import read_shape, shape_path_for
 from aquarium.commands._args import positive_float, positive_int
 from aquarium.errors import AquariumError
 from aquarium.fileio import check_writable
 from aquarium.motion.library import LABELS, SegmentLibrary, write_library
 from aquarium.motion.segmentation import SegmentationRules, segment_track
-from aquarium.pose import read_poses
+from aquarium.pose import PoseTrack, read_poses
+
+DEFAULT_BODY_LENGTH = 0.2  # metres, for a track without a shape file
 
 
 def _glide_frames(text: str) -> int:
@@ -68,8 +72,9 @@ def register(subparsers) -> None:
         "--body-length",
         metavar="METRES",
         type=positive_float,
-        default=0.2,
-        help="body length of the captured fish in metres (default 0.2)",
+        default=None,
+        help="body length of the captured fish in metres (default: the length in "
+        "POSES.shape.json beside the poses, as aquarium extract writes it, else 0.2)",
     )
     parser.set_defaults(func=run)
 
@@ -83,13 +88,7 @@ def run(args: argparse.Namespace) -> int:
         merge_threshold_deg=args.merge_threshold_deg,
         min_glide_frames=args.min_glide_frames,
     )
-    library = segment_track(
-        track,
-        source_file=str(args.poses),
-        rules=rules,
-        n_speed_bins=args.speed_bins,
-        body_length_m=args.body_length,
-    )
+    library = segment_with_shape(track, args.poses, rules, args.speed_bins, args.body_length)
     try:
         write_library(args.out, library)
     except OSError as err:
@@ -100,6 +99,31 @@ def run(args: argparse.Namespace) -> int:
     print(summary(library))
     print(f"wrote {len(library.segments)} segments to {args.out}")
     return 0
+
+
+def segment_with_shape(
+    track: PoseTrack,
+    poses_path: str,
+    rules: SegmentationRules,
+    n_speed_bins: int,
+    body_length: float | None,
+) -> SegmentLibrary:
+    """Segment ``track`` (read from ``poses_path``); the body in ``POSES.shape.json`` beside
+    it, if there is one, goes into the library and gives the body length unless
+    ``body_length`` (metres) is set."""
+    shape_path = Path(shape_path_for(poses_path))
+    shape = read_shape(shape_path) if shape_path.is_file() else None
+    if body_length is None:
+        body_length = shape.length if shape is not None else DEFAULT_BODY_LENGTH
+    library = segment_track(
+        track,
+        source_file=str(poses_path),
+        rules=rules,
+        n_speed_bins=n_speed_bins,
+        body_length_m=body_length,
+    )
+    library.shape = shape
+    return library
 
 
 def summary(library: SegmentLibrary) -> str:

@@ -11,8 +11,8 @@ import scipy.optimize
 
 from aquarium.body.shape import FishShape, profile
 
-TAIL_SHARE = 0.1  # the end of the midline whose width is taken for the fin's (body_length_px)
-BODY_MARGIN_PX = 1.0  # the body is wider than that by at least this much
+FIN_WIDTH_PX, FIN_WIDTH_SHARE = 2.0, 0.15  # an edge-on caudal fin is no wider (body_length_px)
+FIN_MIN_SHARE = 0.05  # a fin line shorter than this share of the midline is a ragged tip
 HEIGHT_PERCENTILE = 90  # of the side blob's column thicknesses: robust to a fin's tip
 
 
@@ -20,15 +20,18 @@ def body_length_px(arc: np.ndarray, widths: np.ndarray) -> float:
     """Snout-to-joint-7 length (pixels) along a head-first midline with arc lengths (M,) and
     full widths (M,) pixels.
 
-    Behind joint 7 a top view sees the caudal fin edge-on, a line of nearly constant width
-    (its forked tips may look wider). The body ends at the first point behind the widest one
-    that is no wider than that line (the median width of the midline's last
-    :data:`TAIL_SHARE`) plus :data:`BODY_MARGIN_PX`.
+    Behind joint 7 a top view sees the caudal fin edge-on: a trailing line thinner than any
+    body station (:data:`FIN_WIDTH_PX`, or :data:`FIN_WIDTH_SHARE` of the maximum width; a
+    peduncle is about a fifth of it). When the blob ends in such a line over at least
+    :data:`FIN_MIN_SHARE` of its length, the body ends where the line begins; otherwise the
+    fin is not in the blob (too thin or too faint) and the body is the whole midline.
     """
-    tail = widths[arc >= (1.0 - TAIL_SHARE) * arc[-1]]
-    widest = int(np.argmax(widths))
-    thin = np.flatnonzero(widths[widest:] <= np.median(tail) + BODY_MARGIN_PX)
-    return float(arc[widest + thin[0]]) if len(thin) else float(arc[-1])
+    thin = widths <= max(FIN_WIDTH_PX, FIN_WIDTH_SHARE * widths.max())
+    wide = np.flatnonzero(~thin)
+    if len(wide) == 0:
+        return float(arc[-1])
+    end = float(arc[min(wide[-1] + 1, len(arc) - 1)])
+    return end if arc[-1] - end >= FIN_MIN_SHARE * arc[-1] else float(arc[-1])
 
 
 def fit_width_profile(stations: np.ndarray, widths: np.ndarray) -> tuple[float, float, float]:

@@ -17,6 +17,10 @@ import numpy as np
 # and by at least MIN_CONTRAST grey levels (compression noise is not Gaussian).
 NOISE_DEVIATIONS = 6.0
 MIN_CONTRAST = 10
+# A blob may grow from its sure pixels into those above LOW_SHARE of the threshold (at least
+# MIN_LOW grey levels): a larva's tail is fainter than its head.
+LOW_SHARE, MIN_LOW = 0.5, 5
+MIN_STRONG = 3  # sure pixels a blob needs
 # A second blob at least this fraction of the chosen one's area makes the frame ambiguous.
 RIVAL_AREA = 0.5
 # Blobs smaller than this fraction of the expected fish area are noise.
@@ -32,9 +36,21 @@ def median_background(frames: np.ndarray) -> np.ndarray:
     return np.median(frames, axis=0).astype(np.uint8)
 
 
+def contrast(frame: np.ndarray, background: np.ndarray, dark: bool) -> np.ndarray:
+    """How much darker (``dark``) or lighter each pixel is than the background, (h, w) uint8
+    (0 where it differs the other way)."""
+    return cv2.subtract(background, frame) if dark else cv2.subtract(frame, background)
+
+
+def fish_is_dark(frame: np.ndarray, background: np.ndarray, threshold: int) -> bool:
+    """Whether the pixels that differ clearly from the background are mostly darker."""
+    diff = frame.astype(np.int16) - background
+    return int(np.count_nonzero(diff < -threshold)) >= int(np.count_nonzero(diff > threshold))
+
+
 def noise_threshold(frame: np.ndarray, background: np.ndarray) -> int:
-    """The grey-level difference (int) above which a pixel is foreground, from the median
-    absolute difference of a whole frame (the fish is a small part of it)."""
+    """The grey-level difference (int) above which a pixel is surely foreground, from the
+    median absolute difference of a whole frame (the fish is a small part of it)."""
     diff = cv2.absdiff(frame, background)
     sigma = 1.4826 * float(np.median(diff)) + 0.5  # +0.5: integer levels quantise the noise
     return int(max(MIN_CONTRAST, round(NOISE_DEVIATIONS * sigma)))
@@ -78,10 +94,12 @@ def find_fish(
     expected_area: float | None = None,
     pad: int = 12,
     prefer: np.ndarray | None = None,
+    dark: bool = True,
 ) -> Observation | Lost:
     """The fish's blob in ``frame``: the one nearest ``near`` (2,) pixels, searched within
     ``reach`` pixels of it (the whole frame when either is None; then the blob nearest
-    ``prefer`` (2,), else the largest).
+    ``prefer`` (2,), else the largest). ``dark``: the fish is darker than the background
+    (else lighter); the other sign is a ghost of where the fish was, not the fish.
 
     Returns :class:`Lost` when no blob is large enough, when two comparable blobs compete,
     or when the fish touches the frame's edge (part of it is out of view).
@@ -97,15 +115,18 @@ def find_fish(
         if window[2] - window[0] < 4 or window[3] - window[1] < 4:
             return Lost("out of view")
     wx0, wy0, wx1, wy1 = window
-    diff = cv2.absdiff(frame[wy0:wy1, wx0:wx1], background[wy0:wy1, wx0:wx1])
-    binary = (diff > threshold).astype(np.uint8)
+    diff = contrast(frame[wy0:wy1, wx0:wx1], background[wy0:wy1, wx0:wx1], dark)
+    # Hysteresis: blobs of the low threshold that hold pixels above the high one, so a faint
+    # tail stays attached to its darker head.
+    binary = (diff > max(MIN_LOW, round(LOW_SHARE * threshold))).astype(np.uint8)
     # Opening removes isolated noise pixels; closing bridges a faint stripe across the body.
     binary = cv2.morphologyEx(binary, cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
     binary = cv2.morphologyEx(binary, cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8))
     count, labels, stats, centroids = cv2.connectedComponentsWithStats(binary, connectivity=8)
+    strong = np.bincount(labels[diff > threshold], minlength=count)[1:]
     areas = stats[1:, cv2.CC_STAT_AREA]
     min_area = MIN_AREA if expected_area is None else MIN_AREA_FRACTION * expected_area
-    candidates = np.flatnonzero(areas >= min_area) + 1
+    candidates = np.flatnonzero((areas >= min_area) & (strong >= MIN_STRONG)) + 1
     if len(candidates) == 0:
         return Lost("no fish")
     centres = centroids[candidates] + (wx0, wy0) + 0.5
@@ -122,7 +143,7 @@ def find_fish(
         if cut.any():
             # A blob runs out of the search window: look again in the whole frame.
             return find_fish(frame, background, threshold, None, None, expected_area, pad,
-                             near)
+                             near, dark)
     chosen = candidates[order[0]]
     area = int(stats[chosen, cv2.CC_STAT_AREA])
     rivals = [c for c in candidates[order[1:]] if stats[c, cv2.CC_STAT_AREA] >= RIVAL_AREA * area]

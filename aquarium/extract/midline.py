@@ -51,8 +51,11 @@ def skeleton_path(mask: np.ndarray) -> np.ndarray:
         shape=(n, n),
     ).tocsr()
     # The longest shortest path of a tree-like skeleton: farthest from anywhere, then farthest
-    # from that (exact for a tree, the main axis for a skeleton with small loops).
-    first = scipy.sparse.csgraph.dijkstra(graph, directed=False, indices=0)
+    # from that (exact for a tree, the main axis for a skeleton with small loops), in the
+    # skeleton's largest piece (a fin's tip may thin to a separate speck).
+    _, piece = scipy.sparse.csgraph.connected_components(graph, directed=False)
+    seed = int(np.flatnonzero(piece == np.argmax(np.bincount(piece)))[0])
+    first = scipy.sparse.csgraph.dijkstra(graph, directed=False, indices=seed)
     start = int(np.argmax(np.where(np.isfinite(first), first, -1)))
     dist, previous = scipy.sparse.csgraph.dijkstra(
         graph, directed=False, indices=start, return_predecessors=True

@@ -32,6 +32,7 @@ from aquarium.extract.foreground import (
     Lost,
     Observation,
     find_fish,
+    fish_is_dark,
     median_background,
     noise_threshold,
 )
@@ -107,9 +108,11 @@ class _View:
     view: object
     background: np.ndarray | None = None
     threshold: int = 0
+    dark: bool = True
 
     def observe(self, frame, near=None, reach=None, area=None) -> Observation | Lost:
-        return find_fish(frame, self.background, self.threshold, near, reach, area)
+        return find_fish(frame, self.background, self.threshold, near, reach, area,
+                         dark=self.dark)
 
 
 def open_views(
@@ -300,6 +303,7 @@ def extract_poses(
         if i == 0:
             for v, frame in zip(views, pair, strict=False):
                 v.threshold = noise_threshold(frame, v.background)
+                v.dark = fish_is_dark(frame, v.background, v.threshold)
         state.step(start + i, pair[0], pair[1] if side_view else None)
         if progress is not None:
             progress(i + 1)

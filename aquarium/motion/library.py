@@ -17,6 +17,10 @@ File format (JSON, angles in degrees like ``poses.csv``)::
 
 ``source`` may also carry ``"fish"``, the value of the track's ``fish`` column. Positions are
 rounded to micrometres, angles to 1e-4 degree, speeds to micrometres per second.
+
+Two optional keys follow the segments: ``"shape"``, the filmed fish's calibrated body
+(:mod:`aquarium.body.shape_file`), and ``"provenance"``, an object of text or numbers saying
+where the capture came from (e.g. the videos and their frame range).
 """
 
 from __future__ import annotations
@@ -28,6 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aquarium.body.shape import FishShape
+from aquarium.body.shape_file import shape_document, shape_from_document
 from aquarium.errors import AquariumError
 from aquarium.fileio import atomic_text
 from aquarium.pose import ANGLES, POSITION, RY, from_file_units, to_file_units
@@ -87,12 +93,17 @@ class SegmentLibrary:
     body_length_m : the body length the track was captured at (metres).
     speed_bins : (B+1,) float64, bin edges in m/s, strictly increasing.
     segments : the segments, in the order of the file.
+    shape : the filmed fish's calibrated body, when the track came from the extractor.
+    provenance : where the capture came from (e.g. the videos and frame range), if known:
+        names -> strings or numbers.
     """
 
     fps: float
     body_length_m: float
     speed_bins: np.ndarray
     segments: list[Segment]
+    shape: FishShape | None = None
+    provenance: dict | None = None
 
     def speed_bin(self, speed: np.ndarray | float) -> np.ndarray | int:
         """Index of the speed bin holding ``speed`` (m/s, any shape), clipped into ``0..B-1``.
@@ -180,7 +191,7 @@ def _encode(value, indent: str = "") -> str:
 
 def library_document(library: SegmentLibrary) -> dict:
     """The JSON document (plain dicts and lists) that :func:`write_library` writes."""
-    return {
+    doc = {
         "format": FORMAT,
         "version": VERSION,
         "fps": float(library.fps),
@@ -188,6 +199,12 @@ def library_document(library: SegmentLibrary) -> dict:
         "speed_bins": [_round(v, _SPEED_DECIMALS) for v in np.asarray(library.speed_bins)],
         "segments": [_segment_document(s) for s in library.segments],
     }
+    # Optional keys last, so libraries without them read exactly as before.
+    if library.shape is not None:
+        doc["shape"] = shape_document(library.shape)
+    if library.provenance is not None:
+        doc["provenance"] = dict(library.provenance)
+    return doc
 
 
 def write_library(path: os.PathLike | str, library: SegmentLibrary) -> None:
@@ -345,8 +362,19 @@ class _Reader:
                     f"id {segment.id} is also used by segments[{seen[segment.id]}]",
                 )
             seen[segment.id] = i
+        shape = None
+        if "shape" in doc:
+            shape = shape_from_document(doc["shape"], f"{self.path}: shape")
+        provenance = None
+        if "provenance" in doc:
+            provenance = self.mapping(doc["provenance"], "provenance")
+            for key, value in provenance.items():
+                if isinstance(value, bool) or not isinstance(value, str | int | float):
+                    raise self.fail(f"provenance.{key}", f"expected text or a number, got "
+                                    f"{_kind(value)}")
         return SegmentLibrary(
-            fps=fps, body_length_m=body_length, speed_bins=bins, segments=segments
+            fps=fps, body_length_m=body_length, speed_bins=bins, segments=segments,
+            shape=shape, provenance=provenance,
         )
 
 
