@@ -11,6 +11,7 @@ behind it and fins read as translucent.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import moderngl
@@ -151,6 +152,7 @@ class FishPass:
         self._looks = np.zeros((0, INSTANCE_WIDTH), dtype=np.float32)
         self.triangles_drawn = 0
         self.fish_per_level = np.zeros(len(self.levels), dtype=np.int64)
+        self.prepare_seconds = 0.0
 
     # -- resources ------------------------------------------------------------------------
 
@@ -192,10 +194,26 @@ class FishPass:
         self.capacity = capacity
 
     def set_appearance(self, appearance: FishAppearance) -> None:
-        """Upload the looks of ``appearance.n_fish`` fish (done once, not per frame)."""
+        """Upload the looks of ``appearance.n_fish`` fish (not per frame). Patterns already
+        uploaded (the same array, as :meth:`FishAppearance.take` shares it) are kept, so a
+        change of fish count or a highlight only rewrites the per-fish rows."""
         self._ensure_capacity(appearance.n_fish)
+        same_patterns = (self.appearance is not None
+                         and appearance.patterns is self.appearance.patterns)
         self.appearance = appearance
-        patterns = appearance.patterns
+        if not same_patterns:
+            self._upload_patterns(appearance.patterns)
+        # One instance row per fish; a frame's instance lists are rows of it, in draw order.
+        info = appearance.info_rows()  # (K, 3, 4)
+        looks = np.zeros((appearance.n_fish, INSTANCE_WIDTH), dtype=np.float32)
+        looks[:, 0] = np.arange(appearance.n_fish, dtype=np.int32).view(np.float32)
+        looks[:, 1:5] = info[:, 0]
+        looks[:, 5:9] = info[:, 1]
+        looks[:, 9:12] = info[:, 2, :3]
+        self._looks = looks
+
+    def _upload_patterns(self, patterns: np.ndarray) -> None:
+        """The skin patterns (P, H, W, 3) uint8 as a mipmapped texture array."""
         if self.patterns is not None:
             self.patterns.release()
         p, h, w, _ = patterns.shape
@@ -207,14 +225,6 @@ class FishPass:
         # 12 % of the frame with 100 fish, and the patterns are soft enough that the seams
         # between levels do not show.
         self.patterns.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
-        # One instance row per fish; a frame's instance lists are rows of it, in draw order.
-        info = appearance.info_rows()  # (K, 3, 4)
-        looks = np.zeros((appearance.n_fish, INSTANCE_WIDTH), dtype=np.float32)
-        looks[:, 0] = np.arange(appearance.n_fish, dtype=np.int32).view(np.float32)
-        looks[:, 1:5] = info[:, 0]
-        looks[:, 5:9] = info[:, 1]
-        looks[:, 9:12] = info[:, 2, :3]
-        self._looks = looks
 
     # -- per frame ------------------------------------------------------------------------
 
@@ -237,7 +247,16 @@ class FishPass:
     def prepare(self, camera: Camera, poses: np.ndarray, lengths: np.ndarray) -> None:
         """Choose levels and upload the frames and instance lists of fish ``poses`` (K, 9)
         radians of ``lengths`` (K,) m for ``camera``; K may not exceed the appearance's fish
-        count. Drawing follows with :meth:`draw_bodies` and :meth:`draw_fins`."""
+        count, and fish whose pose holds NaN (absent from a recording's frame) are not drawn.
+        Drawing follows with :meth:`draw_bodies` and :meth:`draw_fins`. ``prepare_seconds``
+        keeps the time it took (CPU and upload submission)."""
+        started = time.perf_counter()
+        try:
+            self._prepare(camera, poses, lengths)
+        finally:
+            self.prepare_seconds = time.perf_counter() - started
+
+    def _prepare(self, camera: Camera, poses: np.ndarray, lengths: np.ndarray) -> None:
         poses = np.asarray(poses, dtype=np.float64).reshape(-1, 9)
         lengths = np.asarray(lengths, dtype=np.float64).reshape(-1)
         k = len(poses)
@@ -249,8 +268,11 @@ class FishPass:
             raise ValueError(f"{k} fish to draw but looks set for "
                              f"{0 if self.appearance is None else self.appearance.n_fish}")
         self._ensure_capacity(k)
+        absent = np.isnan(poses).any(axis=1)  # fish not in this frame of a recording
+        if absent.any():
+            poses = np.where(absent[:, None], 0.0, poses)
         centres = poses[:, POSITION]
-        levels = self.choose_levels(camera, centres, lengths)
+        levels = np.where(absent, -1, self.choose_levels(camera, centres, lengths))
         # Nearest first within a level: opaque bodies then hide what lies behind them before
         # it is shaded (early depth test); the blended fins go the other way, farthest first.
         order, starts = bin_by_level(levels, len(self.levels), camera.view_depth(centres))
