@@ -15,7 +15,7 @@ from aquarium import __version__
 from aquarium.errors import AquariumError
 
 # Modules under aquarium.commands, in the order `aquarium --help` lists them.
-COMMANDS = ("render", "model", "swim", "segment", "synth")
+COMMANDS = ("render", "model", "swim", "segment", "synth", "groundtruth")
 
 
 class OneLineParser(argparse.ArgumentParser):
