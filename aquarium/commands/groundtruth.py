@@ -30,28 +30,58 @@ def register(subparsers) -> None:
             "and truth.csv into DIR. The same arguments give the same files."
         ),
     )
-    parser.add_argument("--poses", required=True, metavar="POSES.csv",
-                        help="the poses to film (e.g. from aquarium swim; a fish column for "
-                        "several fish); frames must be consecutive")
-    parser.add_argument("--out", required=True, metavar="DIR",
-                        help="folder for the recording (created if its parent exists)")
-    parser.add_argument("--size", default="640x480", metavar="WxH",
-                        help="image size of each view in pixels (default 640x480)")
-    parser.add_argument("--seed", default="0", metavar="S",
-                        help="seeds the fish's markings, the tank's marks and the noise "
-                        "(default 0)")
-    parser.add_argument("--frames", default=None, metavar="N",
-                        help="record only the first N frames (default all)")
-    parser.add_argument("--noise", default="2", metavar="GREY",
-                        help="sensor noise, standard deviation in grey levels 0..255 "
-                        "(default 2; 0 for none)")
-    parser.add_argument("--blur", default="0.7", metavar="PIXELS",
-                        help="optical blur, Gaussian sigma in pixels (default 0.7; 0 for none)")
-    parser.add_argument("--body-length", default="0.2", metavar="METRES",
-                        help="the fish's body length, snout to tail base (default 0.2)")
-    parser.add_argument("--tank", default="0.9x0.45x0.45", metavar="WxHxD",
-                        help="tank inside size in metres, x by y (up) by z "
-                        "(default 0.9x0.45x0.45)")
+    parser.add_argument(
+        "--poses",
+        required=True,
+        metavar="POSES.csv",
+        help="the poses to film (e.g. from aquarium swim; a fish column for "
+        "several fish); frames must be consecutive",
+    )
+    parser.add_argument(
+        "--out",
+        required=True,
+        metavar="DIR",
+        help="folder for the recording (created if its parent exists)",
+    )
+    parser.add_argument(
+        "--size",
+        default="640x480",
+        metavar="WxH",
+        help="image size of each view in pixels (default 640x480)",
+    )
+    parser.add_argument(
+        "--seed",
+        default="0",
+        metavar="S",
+        help="seeds the fish's markings, the tank's marks and the noise (default 0)",
+    )
+    parser.add_argument(
+        "--frames", default=None, metavar="N", help="record only the first N frames (default all)"
+    )
+    parser.add_argument(
+        "--noise",
+        default="2",
+        metavar="GREY",
+        help="sensor noise, standard deviation in grey levels 0..255 (default 2; 0 for none)",
+    )
+    parser.add_argument(
+        "--blur",
+        default="0.7",
+        metavar="PIXELS",
+        help="optical blur, Gaussian sigma in pixels (default 0.7; 0 for none)",
+    )
+    parser.add_argument(
+        "--body-length",
+        default="0.2",
+        metavar="METRES",
+        help="the fish's body length, snout to tail base (default 0.2)",
+    )
+    parser.add_argument(
+        "--tank",
+        default="0.9x0.45x0.45",
+        metavar="WxHxD",
+        help="tank inside size in metres, x by y (up) by z (default 0.9x0.45x0.45)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -63,29 +93,43 @@ def _non_negative(option: str, text: str, high: float) -> float:
     return in_range(option, value, 0.0, high)
 
 
-def _advance(bar, done: int, total: int) -> None:
-    bar.total = total
-    bar.update(done - bar.n)
+class _Progress:
+    """A progress bar on stderr that appears with the first rendered frame, so a refusal
+    before any work stays one line."""
+
+    def __init__(self) -> None:
+        self._bar = None
+
+    def __call__(self, done: int, total: int) -> None:
+        if self._bar is None:
+            from tqdm import tqdm
+
+            self._bar = tqdm(
+                total=total, desc="groundtruth", unit="frame", file=sys.stderr, leave=False
+            )
+        self._bar.update(done - self._bar.n)
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
 
 
 def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
     from aquarium.groundtruth.fish import TruthFish
     from aquarium.groundtruth.recording import Camera, record_poses
     from aquarium.tank import Tank
 
     size = parse_option("--size", args.size, _args.size)
     seed = parse_option("--seed", args.seed, _args.non_negative_int)
-    frames = None if args.frames is None else parse_option(
-        "--frames", args.frames, _args.positive_int
+    frames = (
+        None if args.frames is None else parse_option("--frames", args.frames, _args.positive_int)
     )
     noise = _non_negative("--noise", args.noise, MAX_NOISE)
     blur = _non_negative("--blur", args.blur, MAX_BLUR)
     length = parse_option("--body-length", args.body_length, _args.positive_float)
     tank = Tank(*parse_option("--tank", args.tank, _args.tank))
 
-    bar = tqdm(desc="groundtruth", unit="frame", file=sys.stderr, leave=False)
+    progress = _Progress()
     try:
         recording = record_poses(
             args.poses,
@@ -95,10 +139,10 @@ def run(args: argparse.Namespace) -> int:
             camera_model=Camera(size=size, noise=noise, blur=blur),
             seed=seed,
             frames=frames,
-            progress=lambda done, total: _advance(bar, done, total),
+            progress=progress,
         )
     finally:
-        bar.close()
+        progress.close()
     frames_done, fish = recording.poses.shape[:2]
     print(
         f"groundtruth: {frames_done} frames of {fish} fish at {recording.fps:g} fps, "

@@ -25,7 +25,7 @@ WATER_BOTTOM = np.array([194.0, 204.0, 200.0])
 AIR = np.array([236.0, 236.0, 232.0])
 BENCH = np.array([120.0, 118.0, 112.0])
 EDGE = np.array([70.0, 74.0, 72.0])
-SPOT = np.array([172.0, 176.0, 166.0])
+SPOT = np.array([180.0, 184.0, 174.0])
 EDGE_PX = 2.0  # thickness of the drawn tank edges, pixels
 SPOTS = 6
 
@@ -35,7 +35,8 @@ def background(view: OrthoView, tank: Tank, rng: np.random.Generator) -> np.ndar
     w, h = view.size
     col, row = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
     # The world coordinates of every pixel centre in the view plane (x, z) or (x, y).
-    u = (col - w / 2) / view.pixels_per_metre + view.centre[0]
+    sign = -1.0 if view.mirror else 1.0
+    u = sign * (col - w / 2) / view.pixels_per_metre + view.centre[0]
     if view.name == "top":
         v = (row - h / 2) / view.pixels_per_metre + view.centre[1]
         half = np.array([tank.width, tank.depth]) / 2

@@ -10,7 +10,6 @@ input poses with ``frame`` the video frame index from 0 and ``time_s`` that fram
 from __future__ import annotations
 
 import contextlib
-import json
 import os
 from collections.abc import Callable
 from dataclasses import dataclass, replace
@@ -19,13 +18,14 @@ from pathlib import Path
 import numpy as np
 
 from aquarium.errors import AquariumError
-from aquarium.fileio import atomic_path, atomic_text
+from aquarium.extract.calibration import Calibration, write_calibration
+from aquarium.fileio import atomic_path
 from aquarium.groundtruth.fish import Quads, TruthFish, fish_quads
 from aquarium.groundtruth.lab import background, camera
 from aquarium.groundtruth.raster import draw_quads
 from aquarium.groundtruth.skin import quad_colours, random_skin
+from aquarium.media import video_writer
 from aquarium.pose import POSITION, PoseTrack, read_poses, track_by_fish, write_poses
-from aquarium.render.capture import video_writer
 from aquarium.tank import Tank
 from aquarium.views import OrthoView
 
@@ -98,20 +98,9 @@ def truth_poses(track: PoseTrack, tank: Tank, source: os.PathLike | str, frames:
     return poses, rows
 
 
-def calibration_document(recording: Recording) -> dict:
-    """The calib.json of ``recording`` (issue 8's format)."""
-    doc = {
-        "format": "aquarium-calibration",
-        "version": 1,
-        "tank": [float(v) for v in recording.tank.size],
-    }
-    for key, view in (("top", recording.top), ("side", recording.side)):
-        doc[key] = {
-            "size": [int(view.size[0]), int(view.size[1])],
-            "centre": [float(view.centre[0]), float(view.centre[1])],
-            "pixels_per_metre": float(view.pixels_per_metre),
-        }
-    return doc
+def calibration(recording: Recording) -> Calibration:
+    """The calib.json contents of ``recording``: its tank and its two views."""
+    return Calibration(tank=recording.tank, top=recording.top, side=recording.side)
 
 
 def check_folder(out: os.PathLike | str) -> tuple[Path, bool]:
@@ -174,8 +163,7 @@ def _write(out: Path, recording: Recording, truth, camera_model: Camera, seed, p
             stack.enter_context(video_writer(out / name, view.size, recording.fps))
             for name, view in zip(OUTPUTS[:2], views, strict=True)
         ]
-        with atomic_text(calib_tmp) as f:
-            f.write(json.dumps(calibration_document(recording), indent=1) + "\n")
+        write_calibration(calib_tmp, calibration(recording))
         truth(truth_tmp)
         for f in range(frames):
             for writer, image in zip(
