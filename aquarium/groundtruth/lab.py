@@ -107,9 +107,12 @@ def _spots(image: np.ndarray, view: OrthoView, lower, upper, rng: np.random.Gene
 def camera(frame: np.ndarray, rng: np.random.Generator, noise: float, blur: float) -> np.ndarray:
     """What the sensor records of ``frame`` (H, W, 3) float32: blurred by a Gaussian of
     ``blur`` pixels (sigma; 0 for none), plus Gaussian noise of ``noise`` grey levels, rounded
-    to (H, W, 3) uint8."""
+    to (H, W, 3) uint8. The noise is one value a pixel for all three channels (luminance
+    noise; the codec's 4:2:0 chroma would average most colour noise away anyway), a third of
+    the cost of drawing it per channel."""
     if blur > 0:
         frame = cv2.GaussianBlur(frame, (0, 0), blur)
     if noise > 0:
-        frame = frame + rng.normal(0.0, noise, frame.shape).astype(np.float32)
+        grain = rng.standard_normal(frame.shape[:2], dtype=np.float32)
+        frame = frame + (noise * grain)[..., None]
     return np.clip(np.rint(frame), 0, 255).astype(np.uint8)
