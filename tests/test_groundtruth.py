@@ -10,11 +10,12 @@ import numpy as np
 import pytest
 
 from aquarium.body.shape import FishShape
-from aquarium.body.skeleton import JOINT_STATIONS
+from aquarium.body.skeleton import JOINT_STATIONS, joint_positions
 from aquarium.cli import main
 from aquarium.extract.calibration import read_calibration
 from aquarium.groundtruth import lab, skin
 from aquarium.groundtruth.fish import TruthFish, fish_quads, midline
+from aquarium.groundtruth.inspect import FOUND, TRUTH, ZOOM, write_frames
 from aquarium.groundtruth.raster import draw_quads
 from aquarium.groundtruth.recording import (
     OUTPUTS,
@@ -314,3 +315,28 @@ def test_a_failure_while_rendering_leaves_nothing(tmp_path, monkeypatch):
             main(["groundtruth", "--poses", str(csv), "--out", str(out), "--size", "64x48"])
     assert not (tmp_path / "new").exists()
     assert list(existing.iterdir()) == []
+
+
+def test_inspection_pictures_show_both_skeletons_where_they_are(swum, tmp_path):
+    poses, out = swum
+    calib = read_calibration(out / "calib.json")
+    views = {"top": calib.top, "side": calib.side}
+    found = poses[3].copy()
+    found[0] += 0.03  # 3 cm along +x: 20 pixels in the top view
+    truth = {f: poses[f] for f in range(FRAMES)}
+    (path,) = write_frames(out, tmp_path, views, truth, {3: found}, [3], LENGTH, "worst")
+    assert path == tmp_path / "worst-00003.png"
+    picture = cv2.imread(str(path))[..., ::-1].astype(int)
+    top_half = int(np.ceil(0.8 * LENGTH * calib.top.pixels_per_metre)) + 8
+    side_half = int(np.ceil(0.8 * LENGTH * calib.side.pixels_per_metre)) + 8
+    assert picture.shape == (
+        2 * max(top_half, side_half) * ZOOM,
+        2 * (top_half + side_half) * ZOOM,
+        3,
+    )
+    # The snout dots, in the top panel: the truth's green, the extraction's red.
+    origin = np.floor(calib.top.project(poses[3, :3])) - top_half
+    for pose, colour in ((poses[3], TRUTH), (found, FOUND)):
+        snout = joint_positions(pose[None], LENGTH)[0, 0]
+        col, row = ((calib.top.project(snout) - origin) * ZOOM).astype(int)
+        np.testing.assert_allclose(picture[row, col], colour, atol=40)
