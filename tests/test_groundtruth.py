@@ -340,3 +340,40 @@ def test_inspection_pictures_show_both_skeletons_where_they_are(swum, tmp_path):
         snout = joint_positions(pose[None], LENGTH)[0, 0]
         col, row = ((calib.top.project(snout) - origin) * ZOOM).astype(int)
         np.testing.assert_allclose(picture[row, col], colour, atol=40)
+
+
+def test_several_fish_are_all_drawn_and_the_truth_keeps_the_fish_column(tmp_path):
+    poses = Swimmer(2, body_length=LENGTH, fps=FPS, seed=11).run(3)  # (3, 2, 9)
+    csv = tmp_path / "school.csv"
+    frame = np.repeat(np.arange(3), 2)
+    write_poses(
+        csv, poses.reshape(-1, 9), fps=FPS, frame=frame, extra={"fish": np.tile(np.arange(2), 3)}
+    )
+    out = tmp_path / "rec"
+    assert (
+        main(
+            [
+                "groundtruth",
+                "--poses",
+                str(csv),
+                "--out",
+                str(out),
+                "--size",
+                "320x240",
+                "--noise",
+                "0",
+            ]
+        )
+        == 0
+    )
+    truth = read_poses(out / "truth.csv")
+    assert np.array_equal(truth.frame, frame)
+    assert np.array_equal(truth.extra["fish"].astype(int), np.tile(np.arange(2), 3))
+    calib = read_calibration(out / "calib.json")
+    top = _decode(out / "top.mp4").mean(axis=-1)
+    for f in range(3):
+        for k in range(2):
+            # G is on the back near the widest station: the top view sees the back's colour
+            # there, far darker than the darkest water.
+            col, row = np.floor(calib.top.project(poses[f, k, :3])).astype(int)
+            assert top[f, row, col] < (skin.BACK.max() + lab.WATER_BOTTOM.min()) / 2
