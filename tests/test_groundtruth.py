@@ -335,7 +335,8 @@ def test_inspection_pictures_show_both_skeletons_where_they_are(swum, tmp_path):
         3,
     )
     # The snout dots, in the top panel: the truth's green, the extraction's red.
-    origin = np.floor(calib.top.project(poses[3, :3])) - top_half
+    middle = joint_positions(poses[3][None], LENGTH)[0].mean(axis=0)
+    origin = np.floor(calib.top.project(middle)) - top_half
     for pose, colour in ((poses[3], TRUTH), (found, FOUND)):
         snout = joint_positions(pose[None], LENGTH)[0, 0]
         col, row = ((calib.top.project(snout) - origin) * ZOOM).astype(int)

@@ -80,9 +80,9 @@ def write_frames(
     prefix: str,
 ) -> list[Path]:
     """For each of ``frames`` write ``out/PREFIX-FRAME.png``: the top and the side view of the
-    recording in folder ``recording``, cropped around the true fish and enlarged, side by side,
-    with the true pose (``truth``: frame -> (9,)) and the extracted one (``found``; a frame
-    may be missing) drawn. Returns the paths written."""
+    recording in folder ``recording``, cropped around the true fish's middle and enlarged,
+    side by side, with the true pose (``truth``: frame -> (9,)) and the extracted one
+    (``found``; a frame may be missing) drawn. Returns the paths written."""
     written = []
     for frame in frames:
         panels = []
@@ -90,7 +90,8 @@ def write_frames(
             view = views[name]
             image = read_frame(recording / f"{name}.mp4", frame)
             half = int(np.ceil(0.8 * length * view.pixels_per_metre)) + 8
-            image, origin = crop_around(image, view.project(truth[frame][:3]), half)
+            middle = joint_positions(truth[frame][None], length)[0].mean(axis=0)
+            image, origin = crop_around(image, view.project(middle), half)
             image = cv2.resize(image, None, fx=ZOOM, fy=ZOOM, interpolation=cv2.INTER_NEAREST)
             draw_skeleton(image, view, truth[frame], length, TRUTH, origin, ZOOM)
             if frame in found:
