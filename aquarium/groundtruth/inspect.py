@@ -78,11 +78,14 @@ def write_frames(
     frames: list[int],
     length: float,
     prefix: str,
+    found_length: float | None = None,
 ) -> list[Path]:
     """For each of ``frames`` write ``out/PREFIX-FRAME.png``: the top and the side view of the
     recording in folder ``recording``, cropped around the true fish's middle and enlarged,
     side by side, with the true pose (``truth``: frame -> (9,)) and the extracted one
-    (``found``; a frame may be missing) drawn. Returns the paths written."""
+    (``found``; a frame may be missing) drawn. ``length`` is the true body length,
+    ``found_length`` the one the extraction measured (default ``length``). Returns the paths
+    written."""
     written = []
     for frame in frames:
         panels = []
@@ -95,7 +98,9 @@ def write_frames(
             image = cv2.resize(image, None, fx=ZOOM, fy=ZOOM, interpolation=cv2.INTER_NEAREST)
             draw_skeleton(image, view, truth[frame], length, TRUTH, origin, ZOOM)
             if frame in found:
-                draw_skeleton(image, view, found[frame], length, FOUND, origin, ZOOM)
+                draw_skeleton(
+                    image, view, found[frame], found_length or length, FOUND, origin, ZOOM
+                )
             panels.append(image)
         height = max(p.shape[0] for p in panels)
         panels = [np.pad(p, ((0, height - p.shape[0]), (0, 0), (0, 0))) for p in panels]
