@@ -13,6 +13,7 @@ from aquarium.body.shape import FishShape, profile
 
 FIN_WIDTH_PX, FIN_WIDTH_SHARE = 2.0, 0.15  # an edge-on caudal fin is no wider (body_length_px)
 FIN_MIN_SHARE = 0.05  # a fin line shorter than this share of the midline is a ragged tip
+FIN_THIN_SHARE = 0.8  # of the points from the fin line's start to the end, this many are thin
 HEIGHT_PERCENTILE = 90  # of the side blob's column thicknesses: robust to a fin's tip
 
 
@@ -24,14 +25,17 @@ def body_length_px(arc: np.ndarray, widths: np.ndarray) -> float:
     body station (:data:`FIN_WIDTH_PX`, or :data:`FIN_WIDTH_SHARE` of the maximum width; a
     peduncle is about a fifth of it). When the blob ends in such a line over at least
     :data:`FIN_MIN_SHARE` of its length, the body ends where the line begins; otherwise the
-    fin is not in the blob (too thin or too faint) and the body is the whole midline.
+    fin is not in the blob (too thin or too faint) and the body is the whole midline. The
+    caller refines the length by fitting (the line's start is within a few pixels).
     """
     thin = widths <= max(FIN_WIDTH_PX, FIN_WIDTH_SHARE * widths.max())
-    wide = np.flatnonzero(~thin)
-    if len(wide) == 0:
-        return float(arc[-1])
-    end = float(arc[min(wide[-1] + 1, len(arc) - 1)])
-    return end if arc[-1] - end >= FIN_MIN_SHARE * arc[-1] else float(arc[-1])
+    # Share of thin points from each point to the end: the fin line begins where the rest is
+    # nearly all thin (a blurred line has wider specks).
+    rest = np.cumsum(thin[::-1])[::-1] / np.arange(len(thin), 0, -1)
+    long_enough = arc[-1] - arc >= FIN_MIN_SHARE * arc[-1]
+    behind_widest = np.arange(len(arc)) > np.argmax(widths)
+    start = np.flatnonzero((rest >= FIN_THIN_SHARE) & long_enough & behind_widest & thin)
+    return float(arc[start[0]]) if len(start) else float(arc[-1])
 
 
 def fit_width_profile(stations: np.ndarray, widths: np.ndarray) -> tuple[float, float, float]:
@@ -88,9 +92,9 @@ def column_thickness(mask: np.ndarray) -> np.ndarray:
 SIZE_FACTORS = np.linspace(0.6, 1.5, 10)  # candidate scalings of a measured width or height
 
 
-def refine_size(shape: FishShape, field: str, cost) -> FishShape:
-    """``shape`` with ``field`` ("max_width" or "max_height") rescaled by the factor of
-    :data:`SIZE_FACTORS` whose shape has the lowest ``cost(shape)``.
+def refine_size(shape: FishShape, field: str, cost, factors=SIZE_FACTORS) -> FishShape:
+    """``shape`` with ``field`` ("max_width", "max_height" or "length") rescaled by the one
+    of ``factors`` whose shape has the lowest ``cost(shape)``.
 
     A blob's thickness measured directly counts the fins with the body (a dorsal and an anal
     fin make a side view look far taller); the model's outline, fitted with a robust loss,

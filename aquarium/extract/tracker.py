@@ -161,7 +161,14 @@ class _Fitter:
 
     def refine_shape(self, pose: np.ndarray, views: list[ViewData]) -> None:
         """Width from the top view, height from the side, each the scale of the measured one
-        whose outline best fits the blob at ``pose`` (9,), refitted for each candidate."""
+        whose outline best fits the blob at ``pose`` (9,) refitted for each candidate. (The
+        length stays as measured: overlap scores prefer a body reaching into a side view's
+        caudal fin, measured +10 % on ground truth.)"""
+        ppm = self.top.view.pixels_per_metre
+
+        def refit(outline: BodyOutline, length: float) -> np.ndarray:
+            return refine_pose(outline, pose, views, length, self.free, ppm)
+
         for size, data in (("max_width", views[:1]), ("max_height", views[1:])):
             if not data:
                 continue
@@ -171,8 +178,7 @@ class _Fitter:
                     shape.max_width / self.shape.max_width,
                     shape.max_height / self.shape.max_height,
                 )
-                fitted = refine_pose(outline, pose, views, shape.length, self.free,
-                                     self.top.view.pixels_per_metre)
+                fitted = refit(outline, shape.length)
                 return float(robust_cost(residuals(outline, fitted[None], data, shape.length))[0])
 
             self.set_shape(bodyfit.refine_size(self.shape, size, cost))
