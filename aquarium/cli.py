@@ -15,7 +15,8 @@ from aquarium import __version__
 from aquarium.errors import AquariumError
 
 # Modules under aquarium.commands, in the order `aquarium --help` lists them.
-COMMANDS = ("app", "render", "model", "swim", "segment", "synth")
+COMMANDS = ("app", "render", "model", "swim", "segment", "synth", "groundtruth", "calibrate",
+            "extract")
 
 
 class OneLineParser(argparse.ArgumentParser):

@@ -32,6 +32,7 @@ from aquarium.extract.foreground import (
     Lost,
     Observation,
     find_fish,
+    fish_is_dark,
     median_background,
     noise_threshold,
 )
@@ -107,9 +108,11 @@ class _View:
     view: object
     background: np.ndarray | None = None
     threshold: int = 0
+    dark: bool = True
 
     def observe(self, frame, near=None, reach=None, area=None) -> Observation | Lost:
-        return find_fish(frame, self.background, self.threshold, near, reach, area)
+        return find_fish(frame, self.background, self.threshold, near, reach, area,
+                         dark=self.dark)
 
 
 def open_views(
@@ -158,7 +161,14 @@ class _Fitter:
 
     def refine_shape(self, pose: np.ndarray, views: list[ViewData]) -> None:
         """Width from the top view, height from the side, each the scale of the measured one
-        whose outline best fits the blob at ``pose`` (9,), refitted for each candidate."""
+        whose outline best fits the blob at ``pose`` (9,) refitted for each candidate. (The
+        length stays as measured: overlap scores prefer a body reaching into a side view's
+        caudal fin, measured +10 % on ground truth.)"""
+        ppm = self.top.view.pixels_per_metre
+
+        def refit(outline: BodyOutline, length: float) -> np.ndarray:
+            return refine_pose(outline, pose, views, length, self.free, ppm)
+
         for size, data in (("max_width", views[:1]), ("max_height", views[1:])):
             if not data:
                 continue
@@ -168,8 +178,7 @@ class _Fitter:
                     shape.max_width / self.shape.max_width,
                     shape.max_height / self.shape.max_height,
                 )
-                fitted = refine_pose(outline, pose, views, shape.length, self.free,
-                                     self.top.view.pixels_per_metre)
+                fitted = refit(outline, shape.length)
                 return float(robust_cost(residuals(outline, fitted[None], data, shape.length))[0])
 
             self.set_shape(bodyfit.refine_size(self.shape, size, cost))
@@ -300,6 +309,7 @@ def extract_poses(
         if i == 0:
             for v, frame in zip(views, pair, strict=False):
                 v.threshold = noise_threshold(frame, v.background)
+                v.dark = fish_is_dark(frame, v.background, v.threshold)
         state.step(start + i, pair[0], pair[1] if side_view else None)
         if progress is not None:
             progress(i + 1)
