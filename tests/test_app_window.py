@@ -108,7 +108,8 @@ def test_screenshot_video_and_pose_log(display, tmp_path):
         assert frame.shape == (SIZE[1], SIZE[0], 3)
         frames += 1
     video.release()
-    assert frames >= 20  # V, 24 drawn frames, V: every frame drawn while recording
+    # Every frame the recorder took is in the file; over ~0.8 s at 30 fps that is several.
+    assert frames == result["captured"] and frames >= 5
 
     track = read_poses(result["log"])
     poses = track_by_fish(track, result["log"])

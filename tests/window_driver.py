@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -161,7 +162,10 @@ def capture(out: Path) -> dict:
     driver.key("p")
     result = {"screenshot": app.ui.last_screenshot}
     driver.key("v")
-    driver.pump(24)
+    for _ in range(24):  # about 0.8 s of wall time: the recorder paces itself by the clock
+        time.sleep(FRAME_S)
+        driver.pump(1)
+    result["captured"] = app.recorder.frames_captured
     driver.key("v")
     result["video"] = app.ui.last_recording
     result["simulated_frames"] = app.sim.frame + 1  # frame 0 is logged too

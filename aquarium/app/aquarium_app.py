@@ -294,7 +294,12 @@ class AquariumApp:
             self.ui.last_screenshot = str(path)
             print(f"screenshot: {path}", flush=True)
         if self.recorder is not None:
-            self.recorder.capture(self.target.framebuffer)
+            if self.recorder.size != self.target.size:
+                self._stop_recording()  # a video keeps one size: the window was resized
+                self.ui.message += " (stopped: the window changed size)"
+            elif self.recorder.frame_due(time.perf_counter() - self._recording_started):
+                # Paced by the wall clock: the video plays at the speed the window showed.
+                self.recorder.capture(self.target.framebuffer)
 
     def _toggle_recording(self) -> None:
         if self.recorder is None:
@@ -304,6 +309,7 @@ class AquariumApp:
             path = self.options.screenshot_dir / f"{stem}.mp4"
             self.recorder = VideoRecorder(self.ctx, self.window.framebuffer_size, path,
                                           fps=self.sim.clock.fps)
+            self._recording_started = time.perf_counter()
             self.ui.message = f"recording to {path}"
         else:
             self._stop_recording()
