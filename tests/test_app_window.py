@@ -66,6 +66,11 @@ def test_a_click_selects_the_fish_and_a_click_on_water_places_its_point(display,
     # placement plane at the fish's height (float32-free arithmetic: exact to rounding).
     assert len(result["queued"]) == 1
     np.testing.assert_allclose(result["queued"][0], result["expected_point"], atol=1e-9)
+    # Ctrl+wheel moved the plane up two 0.01 m notches; the next point lies on the raised
+    # plane; Backspace removed it again.
+    assert result["plane_raised_by"] == pytest.approx(0.02)
+    assert result["second_point_y"] == pytest.approx(result["expected_point"][1] + 0.02)
+    assert result["queued_after_backspace"] == 1
     # A click on the panel neither places a point nor changes the selection.
     assert result["queued_after_panel_click"] == 1
     assert result["selected_after_panel_click"] == result["fish"]

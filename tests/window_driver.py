@@ -117,6 +117,18 @@ def select_and_place(out: Path) -> dict:
                                 cz + (row - SIZE[1] / 2) / ppm]
     result["queued"] = app.sim.scheduler.queued_points(fish).tolist()
     result["message"] = app.ui.message
+    # Ctrl+wheel raises the placement plane (two notches); a second point lands on it, and
+    # Backspace takes it back.
+    plane_before = app.ui.plane_y
+    xdotool("mousemove", "--window", driver.window, str(col), str(row - 30))
+    xdotool("keydown", "ctrl", "click", "4", "click", "4", "keyup", "ctrl")
+    driver.pump()
+    result["plane_raised_by"] = app.ui.plane_y - plane_before
+    driver.click(col, row - 30)
+    second = app.sim.scheduler.queued_points(fish)
+    result["second_point_y"] = float(second[-1, 1]) if len(second) == 2 else None
+    driver.key("BackSpace")
+    result["queued_after_backspace"] = len(app.sim.scheduler.queued_points(fish))
     driver.click(120, 300)  # on the panel
     result["queued_after_panel_click"] = len(app.sim.scheduler.queued_points(fish))
     result["selected_after_panel_click"] = app.ui.selected
