@@ -220,10 +220,9 @@ class AquariumApp:
         sched = self.sim.scheduler
         if self.ui.show_markers:
             centres, colours = [], []
-            for fish in range(self.sim.n_fish):
+            # Only fish with a target have a queue: no Python loop over a thousand free fish.
+            for fish in np.flatnonzero(~np.isnan(sched.targets[:, 0])):
                 queue = sched.queued_points(fish)
-                if not len(queue):
-                    continue
                 centres.append(queue)
                 if fish == selected:
                     colours.append(np.array([TARGET_COLOUR] + [QUEUED_COLOUR] * (len(queue) - 1)))
