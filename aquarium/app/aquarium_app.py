@@ -205,7 +205,7 @@ class AquariumApp:
         self._draw_markers()
 
     def _update_looks(self) -> None:
-        key = (tuple(self.sim.fish_ids.tolist()), self.ui.selected)
+        key = (self.sim.roster, self.ui.selected)
         if key == self._looks_key or not self.sim.n_fish:
             return
         looks = self.looks_pool.take(self.sim.fish_ids % LOOK_POOL)

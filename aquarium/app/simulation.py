@@ -59,6 +59,7 @@ class Simulation:
         self.clock = FixedClock(fps=float(self.motion.fps))
         self.fish_ids = np.arange(n_fish, dtype=np.int64)
         self._next_id = n_fish
+        self.roster = 0  # counts changes of the fish set (looks are re-uploaded on a change)
         self.history = PoseHistory(max(2, round(HISTORY_SECONDS * library.fps)), n_fish)
         self.log = PoseLog(library.fps) if record else None
         self._previous = self.scheduler.poses.copy()
@@ -140,6 +141,8 @@ class Simulation:
             self.scheduler.remove_fish(gone)
             self.fish_ids = self.fish_ids[:count]
             self.history.remove_fish(gone)
+        if count != k:
+            self.roster += 1
         self._previous = self.scheduler.poses.copy()
 
     # -- control points ------------------------------------------------------------------
