@@ -9,11 +9,11 @@ One frame, in order (the loop of imgui-bundle's backend examples):
 4. The panel is laid out; it returns commands, carried out here.
 5. The scene, markers, plane grid and trail are drawn into an offscreen colour target (where the
    scene keeps its cached tank); screenshots and recording read it there, without the panel.
-6. ImGui draws on top, and the target is blitted to the window and swapped.
+6. ImGui draws on top, and the target is copied into the window and swapped.
 
-Drawing into a target and blitting costs one copy (~2 ms at 720p on llvmpipe), where drawing
-into the window directly would copy the cached tank *and its depth* into a window format every
-frame (~4.5 ms) (docs/GL-NOTES.md).
+Drawing into a target and copying it costs one full-screen pass (~1.3 ms at 720p on llvmpipe),
+where drawing into the window directly would copy the cached tank *and its depth* into the
+window's formats every frame (~4.5 ms) (docs/GL-NOTES.md).
 """
 
 from __future__ import annotations
@@ -41,6 +41,7 @@ from aquarium.motion.library import SegmentLibrary
 from aquarium.pose import POSITION
 from aquarium.render.appearance import FishAppearance, fish_appearance
 from aquarium.render.context import RenderTarget
+from aquarium.render.present_pass import PresentPass
 from aquarium.render.scene import Scene
 from aquarium.tank import DEFAULT_TANK, Tank
 
@@ -88,6 +89,7 @@ class AquariumApp:
         self.camera = CameraControl(tank=options.tank, mode=options.camera)
         self.ui = UiState()
         self.picker = Picker(self.scene)
+        self.present = PresentPass(self.ctx)
         self.target: RenderTarget | None = None
         self.recorder = None  # a VideoRecorder while recording
         self.stats = FrameStats()
@@ -165,9 +167,7 @@ class AquariumApp:
             self.imgui_renderer.render(imgui.get_draw_data(), self.target.framebuffer)
         self._finish_gl()
         t5 = time.perf_counter()
-        # Colour only: the window's depth format differs from the target's, and copying it
-        # would double the cost of the blit.
-        self.ctx.copy_framebuffer(self.ctx.screen, self._present_source)
+        self.present.draw(self.target.colour, self.ctx.screen)
         self.window.swap()
         self._finish_gl()
         t6 = time.perf_counter()
@@ -192,10 +192,8 @@ class AquariumApp:
     def _draw_scene(self, size: tuple[int, int]) -> None:
         if self.target is None or self.target.size != size:
             if self.target is not None:
-                self._present_source.release()
                 self.target.release()
             self.target = RenderTarget(self.ctx, size)
-            self._present_source = self.ctx.framebuffer([self.target.colour])
         self._update_looks()
         camera = self.camera.camera(size)
         poses = self.sim.draw_poses()
@@ -355,8 +353,8 @@ class AquariumApp:
             self.picker.release()
             self.imgui_renderer.release()
             if self.target is not None:
-                self._present_source.release()
                 self.target.release()
+            self.present.release()
             self.scene.release()
             implot.destroy_context()
             imgui.destroy_context()

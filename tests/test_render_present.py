@@ -1,0 +1,25 @@
+"""The present pass copies a picture into another framebuffer pixel for pixel."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aquarium.render.context import RenderTarget
+from aquarium.render.present_pass import PresentPass
+
+
+def test_the_copy_is_exact_and_the_right_way_up(ctx, rng):
+    size = (97, 61)  # odd sizes: no row or column may be lost or doubled
+    pixels = rng.integers(0, 256, (size[1], size[0], 4), dtype=np.uint8)
+    image = ctx.texture(size, 4, pixels.tobytes())
+    target = RenderTarget(ctx, size)
+    present = PresentPass(ctx)
+    try:
+        target.clear((0.0, 0.0, 0.0))
+        present.draw(image, target.framebuffer)
+        # texture rows go bottom-up like the framebuffer's; read_rgba flips both to image order
+        np.testing.assert_array_equal(target.read_rgba(), pixels[::-1])
+    finally:
+        present.release()
+        target.release()
+        image.release()
