@@ -15,6 +15,8 @@ from aquarium import __version__
 from aquarium.errors import AquariumError
 
 # Modules under aquarium.commands, in the order `aquarium --help` lists them.
+# Options of `aquarium` itself; any other leading option belongs to the default command, app.
+TOP_LEVEL_OPTIONS = ("-h", "--help", "--version")
 COMMANDS = ("app", "render", "model", "swim", "segment", "synth", "groundtruth", "calibrate",
             "extract")
 
@@ -46,10 +48,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if not argv or (argv[0].startswith("-") and argv[0] not in TOP_LEVEL_OPTIONS):
+        # Plain `aquarium` (with app's options or none) opens the window.
+        argv = ["app", *argv]
     args = parser.parse_args(argv)
-    if not getattr(args, "func", None):
-        # Plain `aquarium` opens the window, with app's defaults.
-        args = parser.parse_args(["app"])
     try:
         return int(args.func(args) or 0)
     except AquariumError as err:

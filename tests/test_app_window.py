@@ -126,13 +126,15 @@ def test_screenshot_video_and_pose_log(display, tmp_path):
 
 def test_frames_exits_zero_and_no_display_is_one_line(display, tmp_path):
     env = {**os.environ, "DISPLAY": display}
-    done = subprocess.run([sys.executable, "-m", "aquarium.cli", "app", "--frames", "5",
-                           "--fish", "3", "--size", "640x360"], env=env, cwd=tmp_path,
-                          capture_output=True, text=True, timeout=120)
-    assert done.returncode == 0, done.stderr
+    for command in (["app"], []):
+        done = subprocess.run([sys.executable, "-m", "aquarium.cli", *command, "--frames", "5",
+                               "--fish", "3", "--size", "640x360"], env=env, cwd=tmp_path,
+                              capture_output=True, text=True, timeout=120)
+        assert done.returncode == 0, done.stderr
     env.pop("DISPLAY")
     env.pop("WAYLAND_DISPLAY", None)
-    for command in (["app", "--frames", "5"], []):  # plain `aquarium` is `aquarium app`
+    # Plain `aquarium`, with app's options or none, is `aquarium app`.
+    for command in (["app", "--frames", "5"], [], ["--fish", "3"]):
         done = subprocess.run([sys.executable, "-m", "aquarium.cli", *command], env=env,
                               capture_output=True, text=True, timeout=120)
         assert done.returncode == 2
