@@ -23,6 +23,7 @@ LOW_SHARE, MIN_LOW = 0.5, 5
 MIN_STRONG = 3  # sure pixels a blob needs
 # A second blob at least this fraction of the chosen one's area makes the frame ambiguous.
 RIVAL_AREA = 0.5
+RIVAL_REACH = 0.5  # while tracking, within this share of the search reach of the prediction
 # Blobs smaller than this fraction of the expected fish area are noise.
 MIN_AREA_FRACTION = 0.25
 MIN_AREA = 12  # pixels, before the fish's area is known
@@ -146,8 +147,13 @@ def find_fish(
                              near, dark)
     chosen = candidates[order[0]]
     area = int(stats[chosen, cv2.CC_STAT_AREA])
-    rivals = [c for c in candidates[order[1:]] if stats[c, cv2.CC_STAT_AREA] >= RIVAL_AREA * area]
-    if rivals:
+    rivals = stats[candidates[order[1:]], cv2.CC_STAT_AREA] >= RIVAL_AREA * area
+    if reach is not None and near is not None:
+        # Tracking: only a comparable blob about as near as the fish confuses it (a
+        # reflection in the surface or a wall lies further off).
+        gaps = np.linalg.norm(centres[order[1:]] - near, axis=1)
+        rivals &= gaps < RIVAL_REACH * reach
+    if rivals.any():
         return Lost("two blobs")
     bx, by, bw, bh = stats[chosen, :4]
     bx, by = bx + wx0, by + wy0

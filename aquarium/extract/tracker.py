@@ -49,6 +49,11 @@ SEARCH_REACH = 0.9  # the blob is searched within this many body lengths of the 
 FLIP_WINDOW = 12  # frames over which a run's motion is checked for swimming tail first
 FLIP_DISTANCE = 0.5  # body lengths moved tail first over the window that reveal a flip
 SMOOTH_WINDOW, SMOOTH_ORDER = 5, 3
+CONFIDENT_VOTE = 0.5  # a width vote this strong settles which end is the head
+FLIP_TOLERANCE = 0.1  # a turned-round fit may score this much worse and still be taken
+# ... and more so when the width vote asks for it: a body calibrated on a larva (big head,
+# faint tail) overlaps nearly as well either way round.
+HEAD_END_TOLERANCE = 0.3
 
 
 @dataclass
@@ -386,8 +391,32 @@ class _Track:
         pose, quality = fitter.fit(prediction, views)
         if quality > POOR_SCORE:
             pose, quality = self.best_restart(obs_top, obs_side, views, pose, quality)
+        pose, quality = self.check_head_end(obs_top, obs_side, views, pose, quality)
         self.record(frame, pose, quality, obs_top)
         self.check_flip(views)
+
+    def check_head_end(self, obs_top, obs_side, views, pose, quality):
+        """Turn the fit round when the blob's wider end (a confident width vote) lies at the
+        model's tail: heads are wider, and the vote is right on nearly every frame where a
+        fit from the last frame's heading may have slid round (the real larva: 99 % of the
+        frames where DeepLabCut is confident)."""
+        path, widths = self.fitter.midline_of(obs_top)
+        if len(path) < 3:
+            return pose, quality
+        vote = midline.head_vote(path, widths)
+        if abs(vote) < CONFIDENT_VOTE:
+            return pose, quality
+        head_first = self.fitter.candidates(path, self.fitter.side_height(obs_side))[
+            0 if vote > 0 else 1
+        ]
+        if np.cos(head_first[RY] - pose[RY]) >= 0:
+            return pose, quality
+        turned, turned_quality = self.fitter.fit(head_first, views)
+        if turned_quality > quality + HEAD_END_TOLERANCE:
+            return pose, quality
+        self.flips += 1
+        self.run = [turned]  # the velocity of the wrong reading must not carry over
+        return turned, turned_quality
 
     @property
     def expected_area(self) -> float:
@@ -396,13 +425,16 @@ class _Track:
         return 0.6 * shape.length * shape.max_width * ppm**2  # a profile fills ~60 % of L × W
 
     def best_restart(self, obs_top, obs_side, views, pose, quality):
-        """Fits from both readings of the blob's skeleton; the best of them and ``pose``."""
+        """A fit from the blob's skeleton read with the current heading; the better of it and
+        ``pose``."""
         path, _ = self.fitter.midline_of(obs_top)
         if len(path) < 3:
             return pose, quality
         gy = self.fitter.side_height(obs_side)
         best = (pose, quality)
         for candidate in self.fitter.candidates(path, gy):
+            if np.cos(candidate[RY] - pose[RY]) < 0:
+                continue  # a restart keeps the heading; turning round is check_flip's call
             fitted = self.fitter.fit(candidate, views)
             if fitted[1] < best[1]:
                 best = fitted
@@ -457,7 +489,11 @@ class _Track:
         if not self.frames:
             fitter.refine_shape(fitter.candidates(path, gy)[0], views)
         head_first, tail_first = fitter.candidates(path, gy)
-        if self.last_heading is not None and frame - self.last_heading[0] <= FLIP_WINDOW:
+        if (
+            abs(vote) < CONFIDENT_VOTE
+            and self.last_heading is not None
+            and frame - self.last_heading[0] <= FLIP_WINDOW
+        ):
             # A short loss: the heading continues (a fish does not turn round in a blink).
             turn = abs(wrap_angle(head_first[RY] - self.last_heading[1]))
             vote += 2.0 * (np.cos(turn) if np.isfinite(turn) else 0.0)
@@ -491,7 +527,7 @@ class _Track:
             return
         length = self.fitter.shape.length
         flipped, quality = self.fitter.fit(flip_pose(last, length), views)
-        if quality > self.scores[-1] + 0.1:
+        if quality > self.scores[-1] + FLIP_TOLERANCE:
             return
         self.flips += 1
         n = len(run)
