@@ -162,8 +162,13 @@ class BodyOutline:
         """Outline polygons (K, P, 2) float64 in ``view``'s pixels (col, row; pixel centres at
         +0.5): down the fish's one side from the snout to joint 7, back up the other.
         ``inset`` pixels pulls both sides towards the centre line (see :meth:`masks`)."""
+        return self.project(self.sections(poses, lengths), view, inset)
+
+    def project(self, sections: np.ndarray, view: OrthoView, inset: float = 0.0) -> np.ndarray:
+        """The outline polygons (K, P, 2) of :meth:`sections` (K, S, 4, 3) in ``view`` (see
+        :meth:`polygons`); one set of sections serves every view."""
         matrix, offset = view.affine
-        flat = self.sections(poses, lengths) @ matrix.T  # (K, S, 4, 2)
+        flat = sections @ matrix.T  # (K, S, 4, 2)
         centre = flat[..., 0, :] + offset
         tangent, a, b = flat[..., 1, :], flat[..., 2, :], flat[..., 3, :]
         normal = np.stack([-tangent[..., 1], tangent[..., 0]], axis=-1)

@@ -59,10 +59,10 @@ def residuals(
 ) -> np.ndarray:
     """Least-squares residuals (K, R), pixels: per view and outline point the blob's signed
     distance, then ``sqrt(W)`` times the edge distance."""
-    lengths = np.full(len(poses), length)
+    sections = outline.sections(poses, np.full(len(poses), length))  # shared by the views
     parts = []
     for data in views:
-        points = outline.polygons(poses, data.view, lengths)
+        points = outline.project(sections, data.view)
         obs = data.observation
         parts.append(sample(obs.sdf, obs.box, points))
         parts.append(np.sqrt(EDGE_WEIGHT) * sample(obs.edges, obs.box, points))

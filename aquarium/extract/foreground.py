@@ -29,6 +29,7 @@ MIN_AREA_FRACTION = 0.25
 MIN_AREA = 12  # pixels, before the fish's area is known
 EDGE_BAND = 5  # Canny edges count only within this many pixels of the blob (others are scenery)
 FAR = 1e3  # distance (pixels) reported where an image has no edge at all
+SMOOTHING_SIGMA = 1.0  # pixels, the blur of the distance images the fit samples
 
 
 def median_background(frames: np.ndarray) -> np.ndarray:
@@ -170,11 +171,19 @@ def find_fish(
     return Observation(
         box=box,
         mask=mask,
-        sdf=signed_distance(mask),
-        edges=edge_distance(frame[y0:y1, x0:x1], mask, threshold),
+        sdf=smoothed(signed_distance(mask)),
+        edges=smoothed(edge_distance(frame[y0:y1, x0:x1], mask, threshold)),
         area=area,
         centroid=centres[order[0]],
     )
+
+
+def smoothed(distance: np.ndarray) -> np.ndarray:
+    """A distance image (h, w) float32 blurred by :data:`SMOOTHING_SIGMA` pixels. Bilinear
+    samples of a raw distance transform have kinks at every pixel centre, so least-squares
+    steps and their finite-difference Jacobian jump between cells (on ground truth: heading
+    RMSE 2.0° raw, 1.4° smoothed, and fewer iterations)."""
+    return cv2.GaussianBlur(distance, (5, 5), SMOOTHING_SIGMA)
 
 
 def signed_distance(mask: np.ndarray) -> np.ndarray:

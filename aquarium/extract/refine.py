@@ -18,6 +18,7 @@ from aquarium.pose import A0, GX, GZ, RZ
 ROBUST_SCALE_PX = 1.0  # residuals beyond about a pixel count linearly (fins, mask defects)
 STEP = 0.05  # forward-difference step in scaled units (about a twentieth of a pixel)
 MAX_EVALUATIONS = 25
+FTOL = 1e-4  # relative cost change that ends the fit
 ANGLE_LIMIT = 1.3  # radians: bends and pitch stay within ±75° (a fish folds no further)
 
 
@@ -69,7 +70,7 @@ def refine_pose(
     x0 = np.clip(x0, lower + 1e-9, upper - 1e-9)
     fit = scipy.optimize.least_squares(
         fun, x0, jac=jac, bounds=(lower, upper), loss="soft_l1", f_scale=ROBUST_SCALE_PX,
-        max_nfev=MAX_EVALUATIONS, x_scale=1.0, xtol=1e-3, ftol=1e-4,
+        max_nfev=MAX_EVALUATIONS, x_scale=1.0, xtol=1e-3, ftol=FTOL,
     )
     return poses_of(fit.x[None])[0]
 

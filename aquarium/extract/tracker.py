@@ -50,6 +50,7 @@ FLIP_WINDOW = 12  # frames over which a run's motion is checked for swimming tai
 FLIP_DISTANCE = 0.5  # body lengths moved tail first over the window that reveal a flip
 SMOOTH_WINDOW, SMOOTH_ORDER = 5, 3
 CONFIDENT_VOTE = 0.5  # a width vote this strong settles which end is the head
+HEAD_CHECK_EVERY = 4  # frames of a run between width votes (a skeleton costs ~2 ms)
 FLIP_TOLERANCE = 0.1  # a turned-round fit may score this much worse and still be taken
 # ... and more so when the width vote asks for it: a body calibrated on a larva (big head,
 # faint tail) overlaps nearly as well either way round.
@@ -391,7 +392,8 @@ class _Track:
         pose, quality = fitter.fit(prediction, views)
         if quality > POOR_SCORE:
             pose, quality = self.best_restart(obs_top, obs_side, views, pose, quality)
-        pose, quality = self.check_head_end(obs_top, obs_side, views, pose, quality)
+        if len(self.run) % HEAD_CHECK_EVERY == 0:
+            pose, quality = self.check_head_end(obs_top, obs_side, views, pose, quality)
         self.record(frame, pose, quality, obs_top)
         self.check_flip(views)
 
