@@ -19,7 +19,11 @@ ROBUST_SCALE_PX = 1.0  # residuals beyond about a pixel count linearly (fins, ma
 STEP = 0.05  # forward-difference step in scaled units (about a twentieth of a pixel)
 MAX_EVALUATIONS = 25
 FTOL = 1e-4  # relative cost change that ends the fit
-ANGLE_LIMIT = 1.3  # radians: bends and pitch stay within ±75° (a fish folds no further)
+# Residual pixels per radian of bend (see refine_pose): a 10° bend costs under a pixel, so a
+# seen bend is kept; on ground truth bends RMSE 5.2° -> 2.2° (15 px/rad: 1.5°, but more bias).
+BEND_PRIOR_PX_PER_RAD = 5.0
+PITCH_LIMIT = 1.3  # radians: pitch within ±75°
+BEND_LIMIT = 1.05  # radians: each bend within ±60° (a C-start folds ~150° over four joints)
 
 
 def robust_cost(values: np.ndarray) -> np.ndarray:
@@ -54,17 +58,24 @@ def refine_pose(
         poses[:, free] = x * scale
         return poses
 
+    def all_residuals(poses: np.ndarray) -> np.ndarray:
+        # A weak pull of each bend towards straight: where the outline cannot tell (a faint
+        # tail, a blob thinner than the body), the fish is not folded at random.
+        prior = BEND_PRIOR_PX_PER_RAD * poses[:, A0:]
+        return np.concatenate([residuals(outline, poses, views, length), prior], axis=1)
+
     def fun(x: np.ndarray) -> np.ndarray:
-        return residuals(outline, poses_of(x[None]), views, length)[0]
+        return all_residuals(poses_of(x[None]))[0]
 
     def jac(x: np.ndarray) -> np.ndarray:
         batch = np.concatenate([x[None], x[None] + STEP * np.eye(len(x))])
-        values = residuals(outline, poses_of(batch), views, length)
+        values = all_residuals(poses_of(batch))
         return ((values[1:] - values[0]) / STEP).T
 
     low = np.full(9, -np.inf)
     high = np.full(9, np.inf)
-    low[RZ:], high[RZ:] = -ANGLE_LIMIT, ANGLE_LIMIT
+    low[RZ], high[RZ] = -PITCH_LIMIT, PITCH_LIMIT
+    low[A0:], high[A0:] = -BEND_LIMIT, BEND_LIMIT
     x0 = base[free] / scale
     lower, upper = low[free] / scale, high[free] / scale
     x0 = np.clip(x0, lower + 1e-9, upper - 1e-9)
