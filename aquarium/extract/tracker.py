@@ -40,6 +40,7 @@ from aquarium.extract.grid import grid_search
 from aquarium.extract.refine import ALL, HORIZONTAL, refine_pose, robust_cost
 from aquarium.extract.video import VideoReader
 from aquarium.pose import A0, GY, RY, RZ, wrap_angle
+from aquarium.views import OrthoView
 
 BACKGROUND_SAMPLES = 25
 ACQUIRE_FRAMES = 10  # no fish in this many first frames: the input is refused
@@ -111,7 +112,7 @@ class _View:
 
     name: str
     reader: VideoReader
-    view: object
+    view: OrthoView
     background: np.ndarray | None = None
     threshold: int = 0
     dark: bool = True
@@ -369,6 +370,7 @@ class _Track:
         self.lost.append(frame)
         self.reasons[reason] += 1
         self.run = []
+        self.previous_top = None  # a motion vote needs the blob of the frame just before
 
     def step(self, frame: int, image_top: np.ndarray, image_side: np.ndarray | None) -> None:
         fitter = self.fitter
@@ -452,7 +454,6 @@ class _Track:
         obs_top = fitter.top.observe(image_top, area=area)
         if isinstance(obs_top, Lost):
             self.lose(frame, obs_top.reason)
-            self.previous_top = None
             return
         obs_side = None
         if image_side is not None:
