@@ -183,3 +183,24 @@ def test_calibrate_round_trip_maps_the_rectangles_onto_the_tank(clip, tmp_path, 
     args[args.index("--side-rect") + 1] = "20,60,380,250"  # 900 vs 950 px/m
     shutil.move(out, tmp_path.parent / "calib-moved.json")
     _refused(args, capsys, tmp_path, "--side-rect: its width gives 900.0 px/m")
+
+
+def test_a_given_background_is_used_and_a_wrong_one_refused(clip, tmp_path, capsys):
+    empty = clips.frame_image(np.zeros(clips.SIZE[::-1]), np.random.default_rng(5))
+    background = tmp_path / "empty.png"
+    cv2.imwrite(str(background), empty)
+    out = tmp_path / "p.csv"
+    args = _extract(clip, out, **{"--background-top": background, "--frames": 5})
+    assert main(args) == 0
+    assert len(read_poses(out).frame) == 5
+    out.unlink()
+    (tmp_path / "p.shape.json").unlink()
+    small = tmp_path / "small.png"
+    cv2.imwrite(str(small), empty[:100, :100])
+    _refused(_extract(clip, out, **{"--background-top": small}), capsys, tmp_path,
+             "small.png: is 100x100, the video is 400x300")
+
+
+def test_a_start_past_the_end_is_refused(clip, tmp_path, capsys):
+    _refused(_extract(clip, tmp_path / "p.csv", **{"--start": 500}), capsys, tmp_path,
+             "--start 500: the video has 30 frames")
