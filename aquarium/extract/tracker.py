@@ -40,6 +40,7 @@ from aquarium.extract.grid import grid_search
 from aquarium.extract.refine import ALL, HORIZONTAL, refine_pose, robust_cost
 from aquarium.extract.video import VideoReader
 from aquarium.pose import A0, GY, RY, RZ, wrap_angle
+from aquarium.views import OrthoView
 
 BACKGROUND_SAMPLES = 25
 ACQUIRE_FRAMES = 10  # no fish in this many first frames: the input is refused
@@ -49,6 +50,12 @@ SEARCH_REACH = 0.9  # the blob is searched within this many body lengths of the 
 FLIP_WINDOW = 12  # frames over which a run's motion is checked for swimming tail first
 FLIP_DISTANCE = 0.5  # body lengths moved tail first over the window that reveal a flip
 SMOOTH_WINDOW, SMOOTH_ORDER = 5, 3
+CONFIDENT_VOTE = 0.5  # a width vote this strong settles which end is the head
+HEAD_CHECK_EVERY = 4  # frames of a run between width votes (a skeleton costs ~2 ms)
+FLIP_TOLERANCE = 0.1  # a turned-round fit may score this much worse and still be taken
+# ... and more so when the width vote asks for it: a body calibrated on a larva (big head,
+# faint tail) overlaps nearly as well either way round.
+HEAD_END_TOLERANCE = 0.3
 
 
 @dataclass
@@ -105,7 +112,7 @@ class _View:
 
     name: str
     reader: VideoReader
-    view: object
+    view: OrthoView
     background: np.ndarray | None = None
     threshold: int = 0
     dark: bool = True
@@ -363,6 +370,7 @@ class _Track:
         self.lost.append(frame)
         self.reasons[reason] += 1
         self.run = []
+        self.previous_top = None  # a motion vote needs the blob of the frame just before
 
     def step(self, frame: int, image_top: np.ndarray, image_side: np.ndarray | None) -> None:
         fitter = self.fitter
@@ -386,8 +394,33 @@ class _Track:
         pose, quality = fitter.fit(prediction, views)
         if quality > POOR_SCORE:
             pose, quality = self.best_restart(obs_top, obs_side, views, pose, quality)
+        if len(self.run) % HEAD_CHECK_EVERY == 0:
+            pose, quality = self.check_head_end(obs_top, obs_side, views, pose, quality)
         self.record(frame, pose, quality, obs_top)
         self.check_flip(views)
+
+    def check_head_end(self, obs_top, obs_side, views, pose, quality):
+        """Turn the fit round when the blob's wider end (a confident width vote) lies at the
+        model's tail: heads are wider, and the vote is right on nearly every frame where a
+        fit from the last frame's heading may have slid round (the real larva: 99 % of the
+        frames where DeepLabCut is confident)."""
+        path, widths = self.fitter.midline_of(obs_top)
+        if len(path) < 3:
+            return pose, quality
+        vote = midline.head_vote(path, widths)
+        if abs(vote) < CONFIDENT_VOTE:
+            return pose, quality
+        head_first = self.fitter.candidates(path, self.fitter.side_height(obs_side))[
+            0 if vote > 0 else 1
+        ]
+        if np.cos(head_first[RY] - pose[RY]) >= 0:
+            return pose, quality
+        turned, turned_quality = self.fitter.fit(head_first, views)
+        if turned_quality > quality + HEAD_END_TOLERANCE:
+            return pose, quality
+        self.flips += 1
+        self.run = [turned]  # the velocity of the wrong reading must not carry over
+        return turned, turned_quality
 
     @property
     def expected_area(self) -> float:
@@ -396,13 +429,16 @@ class _Track:
         return 0.6 * shape.length * shape.max_width * ppm**2  # a profile fills ~60 % of L × W
 
     def best_restart(self, obs_top, obs_side, views, pose, quality):
-        """Fits from both readings of the blob's skeleton; the best of them and ``pose``."""
+        """A fit from the blob's skeleton read with the current heading; the better of it and
+        ``pose``."""
         path, _ = self.fitter.midline_of(obs_top)
         if len(path) < 3:
             return pose, quality
         gy = self.fitter.side_height(obs_side)
         best = (pose, quality)
         for candidate in self.fitter.candidates(path, gy):
+            if np.cos(candidate[RY] - pose[RY]) < 0:
+                continue  # a restart keeps the heading; turning round is check_flip's call
             fitted = self.fitter.fit(candidate, views)
             if fitted[1] < best[1]:
                 best = fitted
@@ -418,7 +454,6 @@ class _Track:
         obs_top = fitter.top.observe(image_top, area=area)
         if isinstance(obs_top, Lost):
             self.lose(frame, obs_top.reason)
-            self.previous_top = None
             return
         obs_side = None
         if image_side is not None:
@@ -457,7 +492,11 @@ class _Track:
         if not self.frames:
             fitter.refine_shape(fitter.candidates(path, gy)[0], views)
         head_first, tail_first = fitter.candidates(path, gy)
-        if self.last_heading is not None and frame - self.last_heading[0] <= FLIP_WINDOW:
+        if (
+            abs(vote) < CONFIDENT_VOTE
+            and self.last_heading is not None
+            and frame - self.last_heading[0] <= FLIP_WINDOW
+        ):
             # A short loss: the heading continues (a fish does not turn round in a blink).
             turn = abs(wrap_angle(head_first[RY] - self.last_heading[1]))
             vote += 2.0 * (np.cos(turn) if np.isfinite(turn) else 0.0)
@@ -491,7 +530,7 @@ class _Track:
             return
         length = self.fitter.shape.length
         flipped, quality = self.fitter.fit(flip_pose(last, length), views)
-        if quality > self.scores[-1] + 0.1:
+        if quality > self.scores[-1] + FLIP_TOLERANCE:
             return
         self.flips += 1
         n = len(run)
