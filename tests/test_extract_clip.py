@@ -34,6 +34,17 @@ def clip(tmp_path_factory) -> dict:
 
 
 @pytest.fixture(scope="module")
+def gliding_clip(tmp_path_factory) -> dict:
+    """The same crossing with 10 straight frames at each end: `--library` needs glides of 4
+    frames whose fitted bends all stay within the 4 degrees of a basic posture, and fits of
+    one video differ by up to a few degrees from run to run (the extractor is not yet
+    bit-reproducible: differences start in the last bits and the tracker carries them along),
+    so the glides leave room."""
+    folder = tmp_path_factory.mktemp("gliding")
+    return clips.write_clip(folder, clips.swim_poses(N_FRAMES, glide=10), clips.model())
+
+
+@pytest.fixture(scope="module")
 def fitted(clip):
     return extract_poses(clip["top"], clip["side"], read_calibration(clip["calib"]))
 
@@ -78,7 +89,8 @@ def test_top_view_alone_fits_the_horizontal_parameters(clip):
     assert np.sqrt(np.mean(g_error**2)) < 0.02 * 0.1
 
 
-def test_the_command_writes_poses_shape_overlay_and_library(clip, tmp_path, capsys):
+def test_the_command_writes_poses_shape_overlay_and_library(gliding_clip, tmp_path, capsys):
+    clip = gliding_clip
     out = tmp_path / "poses.csv"
     args = ["extract", "--top", str(clip["top"]), "--side", str(clip["side"]), "--calib",
             str(clip["calib"]), "--out", str(out), "--overlay", str(tmp_path / "check.mp4"),
