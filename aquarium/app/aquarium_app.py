@@ -45,6 +45,7 @@ from aquarium.render.present_pass import PresentPass
 from aquarium.render.scene import Scene
 from aquarium.tank import DEFAULT_TANK, Tank
 
+MINIMISED_SLEEP_S = 0.05  # a minimised window polls at 20 Hz instead of spinning
 LOOK_POOL = 1024  # fish ids share the looks of id % LOOK_POOL
 HIGHLIGHT_GAIN = 1.6  # colour multiplier of the selected fish
 MARKER_SIZE_M = 0.014
@@ -138,6 +139,10 @@ class AquariumApp:
         self.window.poll()
         events = self.window.events.flush()
         size = self.window.framebuffer_size
+        if 0 in size:  # minimised: nothing to draw into, but the fish swim on
+            self.sim.update(wall_seconds)
+            time.sleep(MINIMISED_SLEEP_S)
+            return
         self.imgui_input.set_display(self.window.window_size, size, wall_seconds)
         self.imgui_input.feed(events)
         imgui.new_frame()
