@@ -16,25 +16,31 @@ def library():
     return read_default_library()
 
 
-def test_added_and_removed_fish_leave_the_others_swimming_as_before(library):
+def test_added_and_removed_fish_do_not_restart_the_others(library):
+    # The others keep their placed segments: until each one's segment ends it moves exactly as
+    # it would have without the change (then it may choose otherwise, to keep clear of the
+    # newcomers: avoidance), and no fish jumps.
     alone = Simulation(library, 4, seed=3)
     changed = Simulation(library, 4, seed=3)
     for _ in range(20):
         alone.step()
         changed.step()
+    remaining = changed.scheduler._end_row - changed.scheduler._row  # frames left in segment
     changed.set_fish_count(9)
     assert changed.n_fish == 9 and list(changed.fish_ids) == list(range(9))
-    for _ in range(30):
+    for frame in range(int(remaining.max()) - 1):
         alone.step()
         changed.step()
-    np.testing.assert_allclose(changed.poses[:4], alone.poses, atol=1e-12)
+        same = remaining - 1 > frame
+        np.testing.assert_array_equal(changed.poses[:4][same], alone.poses[same])
+    before = changed.poses[:2].copy()
     changed.set_fish_count(2)
+    np.testing.assert_array_equal(changed.poses, before)
     changed.set_fish_count(3)  # a new fish gets a new id, never a removed one's
     assert list(changed.fish_ids) == [0, 1, 9]
-    for _ in range(10):
-        alone.step()
-        changed.step()
-    np.testing.assert_allclose(changed.poses[:2], alone.poses[:2], atol=1e-12)
+    changed.step()
+    step = np.linalg.norm(changed.poses[:2, :3] - before[:, :3], axis=1)
+    assert np.all(step < 0.05)  # one frame's swim, not a restart elsewhere in the tank
 
 
 def test_the_clock_drives_frames_at_the_librarys_rate(library):
