@@ -11,6 +11,7 @@ import time
 import cv2
 import numpy as np
 import pytest
+from video_frames import decode_video
 
 from aquarium.app import recorder as recorder_module
 from aquarium.app.recorder import VideoRecorder, fit_inside, screenshot_name, write_screenshot
@@ -40,18 +41,6 @@ def draw_pattern(target: RenderTarget, k: int) -> None:
     fb.clear(*(c / 255 for c in top_colour(k)), 1.0, viewport=(0, h // 2, w, h - h // 2))
 
 
-def read_video(path):
-    capture = cv2.VideoCapture(str(path))
-    frames = []
-    while True:
-        ok, bgr = capture.read()
-        if not ok:
-            break
-        frames.append(bgr[..., ::-1])
-    capture.release()
-    return frames
-
-
 def centre_of(half: np.ndarray) -> np.ndarray:
     """Mean colour of the middle of an image half, away from the edge chroma bleeds into."""
     h, w = half.shape[:2]
@@ -77,7 +66,7 @@ def test_a_recording_reads_back_with_every_frame_in_order_and_upright(ctx, targe
     assert recorder.stop() == path
     assert not recorder.recording and recorder.frames_written == n
     assert recorder.stop() == path  # a second stop is harmless
-    frames = read_video(path)
+    frames = decode_video(path)
     assert len(frames) == n
     assert frames[0].shape == (SIZE[1], SIZE[0], 3)
     for k, frame in enumerate(frames):
@@ -99,7 +88,7 @@ def test_an_interrupt_mid_recording_still_completes_the_file(ctx, target, tmp_pa
                     raise KeyboardInterrupt  # Ctrl+C between two frames
         finally:
             recorder.stop()
-    frames = read_video(path)
+    frames = decode_video(path)
     assert len(frames) == 8
     assert np.abs(centre_of(frames[7][: SIZE[1] // 2]) - top_colour(7)).max() <= CODEC_TOLERANCE
 
@@ -124,7 +113,7 @@ def test_an_interpreter_that_exits_without_stop_still_completes_the_file(tmp_pat
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stderr == ""
-    assert len(read_video(path)) == 5
+    assert len(decode_video(path)) == 5
     assert [p.name for p in tmp_path.iterdir()] == ["forgotten.mp4"]
 
 
@@ -162,7 +151,7 @@ def test_a_slow_encoder_makes_capture_wait_and_no_frame_is_lost(ctx, target, tmp
     recorder.stop()
     assert recorder.stalls > 0 and recorder.stall_seconds > 0
     assert recorder.frames_written == n
-    assert len(read_video(path)) == n
+    assert len(decode_video(path)) == n
 
 
 def test_an_encoder_failure_is_raised_on_the_gl_thread_and_leaves_no_file(ctx, target, tmp_path,
@@ -215,7 +204,7 @@ def test_frames_fall_due_at_the_video_rate_whatever_the_window_rate(ctx, target,
     recorder.stop()
     # Video frame k shows time k / FPS: frames 0..29 fall within [0, 1) s.
     assert recorder.frames_written == int(FPS * seconds)
-    assert len(read_video(tmp_path / "paced.mp4")) == int(FPS * seconds)
+    assert len(decode_video(tmp_path / "paced.mp4")) == int(FPS * seconds)
 
 
 def test_frames_of_another_size_are_scaled_inside_the_video_centred_on_black(ctx, tmp_path):
@@ -233,7 +222,7 @@ def test_frames_of_another_size_are_scaled_inside_the_video_centred_on_black(ctx
     finally:
         for target in (narrow, big, same):
             target.release()
-    frames = read_video(path)
+    frames = decode_video(path)
     assert len(frames) == 6 and all(f.shape == (SIZE[1], SIZE[0], 3) for f in frames)
     w, h = SIZE
     for k, frame in enumerate(frames):

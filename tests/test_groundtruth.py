@@ -8,6 +8,7 @@ import math
 import cv2
 import numpy as np
 import pytest
+from video_frames import decode_video
 
 from aquarium.body.shape import FishShape
 from aquarium.body.skeleton import JOINT_STATIONS, joint_positions
@@ -35,19 +36,6 @@ LENGTH = 0.2
 FPS = 25.0
 
 
-def _decode(path) -> np.ndarray:
-    """Every frame of a video as (F, H, W, 3) uint8 RGB."""
-    capture = cv2.VideoCapture(str(path))
-    frames = []
-    while True:
-        ok, bgr = capture.read()
-        if not ok:
-            break
-        frames.append(bgr[..., ::-1])
-    capture.release()
-    return np.array(frames)
-
-
 def _record(tmp_path, poses, name="rec", *extra):
     csv = tmp_path / f"{name}.csv"
     write_poses(csv, poses, fps=FPS)
@@ -71,7 +59,7 @@ def test_the_four_files_are_written_and_read_back(swum):
     poses, out = swum
     assert sorted(p.name for p in out.iterdir()) == sorted(OUTPUTS)
     for name in ("top.mp4", "side.mp4"):
-        video = _decode(out / name)
+        video = decode_video(out / name)
         assert video.shape == (FRAMES, SIZE[1], SIZE[0], 3)
     calib = read_calibration(out / "calib.json")
     tank = Tank()
@@ -100,7 +88,7 @@ def test_the_fish_is_darker_than_the_water_where_the_truth_says_it_is(swum):
         (calib.top, "top.mp4", fish.width),
         (calib.side, "side.mp4", fish.height),
     ):
-        video = _decode(out / name).mean(axis=-1)
+        video = decode_video(out / name).mean(axis=-1)
         # Stations where the body is at least 4 pixels across, so the blur keeps its middle.
         wide = stations[extent(stations) * view.pixels_per_metre >= 4.0]
         assert len(wide) > 20
@@ -371,7 +359,7 @@ def test_several_fish_are_all_drawn_and_the_truth_keeps_the_fish_column(tmp_path
     assert np.array_equal(truth.frame, frame)
     assert np.array_equal(truth.extra["fish"].astype(int), np.tile(np.arange(2), 3))
     calib = read_calibration(out / "calib.json")
-    top = _decode(out / "top.mp4").mean(axis=-1)
+    top = decode_video(out / "top.mp4").mean(axis=-1)
     for f in range(3):
         for k in range(2):
             # G is on the back near the widest station: the top view sees the back's colour
