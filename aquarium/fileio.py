@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import tempfile
 from collections.abc import Iterator
@@ -31,13 +32,17 @@ def _umask() -> int:
 
 
 @contextlib.contextmanager
-def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
-    """Yield a temporary path beside ``path``; rename it onto ``path`` only on success.
+def atomic_path(path: str | os.PathLike, *, overwrite: bool = True) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; move it onto ``path`` only on success.
 
     The temporary name keeps the suffix of ``path`` so that writers choosing a format by
-    extension (OpenCV, imageio) still see it.
+    extension (OpenCV, imageio) still see it. With ``overwrite=False`` an existing ``path`` is
+    never replaced, even one that appears while the block runs: the finished file is linked
+    to ``path`` only if that name is still free, else :class:`FileExistsError`.
     """
     path = check_writable(path)
+    if not overwrite and path.exists():
+        raise FileExistsError(f"{path}: already exists")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=path.suffix, dir=path.parent)
     os.close(fd)
     tmp_path = Path(tmp)
@@ -45,7 +50,10 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     os.chmod(tmp_path, 0o666 & ~_umask())
     try:
         yield tmp_path
-        os.replace(tmp_path, path)
+        if overwrite:
+            os.replace(tmp_path, path)
+        else:
+            os.link(tmp_path, path)  # fails if the name was taken meanwhile
     finally:
         tmp_path.unlink(missing_ok=True)
 
@@ -55,3 +63,23 @@ def atomic_text(path: str | os.PathLike, newline: str | None = "") -> Iterator:
     """Open a text file for writing that appears at ``path`` only when the block succeeds."""
     with atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline=newline) as f:
         yield f
+
+
+def read_json(path: str | os.PathLike):
+    """The parsed JSON document at ``path``; a missing, unreadable or malformed file raises
+    one-line :class:`AquariumError` naming it."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except FileNotFoundError:
+        raise AquariumError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise AquariumError(f"{path}: is a folder, not a file") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise AquariumError(f"{path}: cannot read ({err.__class__.__name__}: {err})") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as err:
+        raise AquariumError(
+            f"{path}: not JSON ({err.msg} at line {err.lineno} column {err.colno})"
+        ) from None

@@ -1,4 +1,5 @@
-"""Writing rendered frames: PNG screenshots and MP4 videos, atomically.
+"""Writing image and video files: PNG screenshots and MP4 videos, atomically (no GL here, so the
+renderer and the extractor share it).
 
 PNG goes through OpenCV (its PNG encoder is deterministic: the same pixels give the same
 bytes). MP4 is H.264 through the ffmpeg that imageio-ffmpeg carries where it is available,
@@ -21,12 +22,15 @@ from aquarium.errors import AquariumError
 from aquarium.fileio import atomic_path
 
 
-def write_png(path: str | os.PathLike, rgb: np.ndarray) -> None:
-    """Write ``rgb`` (H, W, 3) uint8, top row first, as a PNG at ``path`` (atomically)."""
+def write_png(path: str | os.PathLike, rgb: np.ndarray, *, overwrite: bool = True) -> None:
+    """Write ``rgb`` (H, W, 3) uint8, top row first, as a PNG at ``path`` (atomically).
+
+    With ``overwrite=False`` an existing file is never replaced (:class:`FileExistsError`).
+    """
     rgb = np.asarray(rgb)
     if rgb.dtype != np.uint8 or rgb.ndim != 3 or rgb.shape[2] != 3:
         raise ValueError(f"expected an (H, W, 3) uint8 image, got {rgb.shape} {rgb.dtype}")
-    with atomic_path(path) as tmp:
+    with atomic_path(path, overwrite=overwrite) as tmp:
         ok, encoded = cv2.imencode(".png", np.ascontiguousarray(rgb[..., ::-1]))
         if not ok:
             raise AquariumError(f"{path}: the PNG encoder failed")
@@ -50,7 +54,7 @@ class _FfmpegH264:
 
     codec = "h264"
 
-    def __init__(self, path: Path, size: tuple[int, int], fps: float):
+    def __init__(self, path: Path, size: tuple[int, int], fps: float, preset: str):
         import imageio_ffmpeg
 
         w, h = size
@@ -67,7 +71,7 @@ class _FfmpegH264:
             bitrate=None,
             macro_block_size=1,
             ffmpeg_log_level="error",
-            output_params=["-crf", "18", "-preset", "fast", "-map_metadata", "-1",
+            output_params=["-crf", "18", "-preset", preset, "-map_metadata", "-1",
                            "-fflags", "+bitexact", "-flags:v", "+bitexact", "-f", "mp4"],
         )
         self._writer.send(None)
@@ -84,7 +88,7 @@ class _OpenCvMpeg4:
 
     codec = "mp4v"
 
-    def __init__(self, path: Path, size: tuple[int, int], fps: float):
+    def __init__(self, path: Path, size: tuple[int, int], fps: float, preset: str):
         self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
         if not self._writer.isOpened():
             raise AquariumError(f"{path}: OpenCV cannot open an mp4v video for writing")
@@ -98,16 +102,23 @@ class _OpenCvMpeg4:
 
 @contextlib.contextmanager
 def video_writer(
-    path: str | os.PathLike, size: tuple[int, int], fps: float, *, prefer_h264: bool = True
+    path: str | os.PathLike,
+    size: tuple[int, int],
+    fps: float,
+    *,
+    prefer_h264: bool = True,
+    preset: str = "fast",
 ) -> Iterator:
     """Open an MP4 at ``path`` for frames of ``size`` (width, height) at ``fps``.
 
     Yields an object with ``write(rgb (H, W, 3) uint8)`` and ``codec``. The file appears at
-    ``path`` only if the block finishes without an exception.
+    ``path`` only if the block finishes without an exception. ``preset`` is libx264's speed
+    preset: a faster one (``"veryfast"``) suits live recording, where the encoder must keep
+    up with the frames; the MPEG-4 fallback ignores it.
     """
     with atomic_path(path) as tmp:
         backend = _FfmpegH264 if prefer_h264 and h264_available() else _OpenCvMpeg4
-        writer = backend(tmp, (int(size[0]), int(size[1])), float(fps))
+        writer = backend(tmp, (int(size[0]), int(size[1])), float(fps), preset)
         try:
             yield writer
         finally:
