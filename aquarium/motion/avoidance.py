@@ -37,7 +37,11 @@ from aquarium.motion.body_clearance import HALF_WIDTH_BL, segment_distance
 from aquarium.motion.scheduler_database import SegmentDatabase, move_flip, move_segment
 from aquarium.motion.scheduler_tank import rotate_y
 
-ALL_PAIRS_MAX = 160
+# Above this many fish avoidance runs on a budget (see the module docstring and the
+# scheduler's crowd rules). In the default tank with fish of 0.2 m the full search costs ~35 ms
+# a frame at 100 fish and leaves 2.2 % of pair-frames overlapping, the budget 0.7 ms and
+# 2.6 % (none: 2.7 %); at 10 and 30 fish the full search takes 2.9 % to 0.9 % and 1.6 %.
+ALL_PAIRS_MAX = 40
 MAX_NEIGHBOURS = 4
 # Chooser-neighbour pairs tested per call at most: with many choosers at once (thousands of
 # fish) each gets fewer neighbours, the nearest cells first, down to none (see neighbours).
