@@ -1,4 +1,9 @@
-"""Shared fixtures: numerical slips raise, every generator is seeded."""
+"""Shared fixtures: numerical slips raise, every generator is seeded.
+
+Tests that start ``python`` pass ``-P``: without it ``-m`` and ``-c`` put the working directory
+first on the path, and from the checkout's root that imports the source tree instead of the
+installed package, whose ``shaders/`` and ``assets/`` exist only as installed.
+"""
 
 from __future__ import annotations
 

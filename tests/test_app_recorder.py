@@ -109,7 +109,7 @@ for k in range(5):
 
 def test_an_interpreter_that_exits_without_stop_still_completes_the_file(tmp_path):
     path = tmp_path / "forgotten.mp4"
-    done = subprocess.run([sys.executable, "-c", EXIT_WITHOUT_STOP, str(path)],
+    done = subprocess.run([sys.executable, "-P", "-c", EXIT_WITHOUT_STOP, str(path)],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stderr == ""

@@ -27,6 +27,7 @@ from aquarium.views import OrthoView
 TESTS = Path(__file__).resolve().parent
 DRIVER = TESTS / "window_driver.py"
 SIZE = (800, 480)  # window_driver.SIZE
+AQUARIUM = [sys.executable, "-P", "-m", "aquarium.cli"]  # -P: see conftest
 
 pytestmark = pytest.mark.skipif(
     shutil.which("Xvfb") is None or shutil.which("xdotool") is None,
@@ -127,7 +128,7 @@ def test_screenshot_video_and_pose_log(display, tmp_path):
 def test_frames_exits_zero_and_no_display_is_one_line(display, tmp_path):
     env = {**os.environ, "DISPLAY": display}
     for command in (["app"], []):
-        done = subprocess.run([sys.executable, "-m", "aquarium.cli", *command, "--frames", "5",
+        done = subprocess.run([*AQUARIUM, *command, "--frames", "5",
                                "--fish", "3", "--size", "640x360"], env=env, cwd=tmp_path,
                               capture_output=True, text=True, timeout=120)
         assert done.returncode == 0, done.stderr
@@ -135,7 +136,7 @@ def test_frames_exits_zero_and_no_display_is_one_line(display, tmp_path):
     env.pop("WAYLAND_DISPLAY", None)
     # Plain `aquarium`, with app's options or none, is `aquarium app`.
     for command in (["app", "--frames", "5"], [], ["--fish", "3"]):
-        done = subprocess.run([sys.executable, "-m", "aquarium.cli", *command], env=env,
+        done = subprocess.run([*AQUARIUM, *command], env=env,
                               capture_output=True, text=True, timeout=120)
         assert done.returncode == 2
         lines = done.stderr.strip().splitlines()
@@ -145,7 +146,7 @@ def test_frames_exits_zero_and_no_display_is_one_line(display, tmp_path):
 def test_ctrl_c_completes_the_recording_and_the_pose_log(display, tmp_path):
     env = {**os.environ, "DISPLAY": display}
     log = tmp_path / "poses.csv"
-    app = subprocess.Popen([sys.executable, "-m", "aquarium.cli", "app", "--fish", "4",
+    app = subprocess.Popen([*AQUARIUM, "app", "--fish", "4",
                             "--size", "640x360", "--record-poses", str(log)], env=env,
                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                            text=True)
@@ -181,7 +182,7 @@ def test_ctrl_c_completes_the_recording_and_the_pose_log(display, tmp_path):
 ])
 def test_bad_arguments_are_one_line_before_a_window_opens(display, tmp_path, args, words):
     env = {**os.environ, "DISPLAY": display}
-    done = subprocess.run([sys.executable, "-m", "aquarium.cli", "app", "--frames", "1", *args],
+    done = subprocess.run([*AQUARIUM, "app", "--frames", "1", *args],
                           env=env, cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert done.returncode == 2
     lines = done.stderr.strip().splitlines()

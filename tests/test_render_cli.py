@@ -15,7 +15,7 @@ from aquarium.media import video_writer, write_png
 
 def render(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-m", "aquarium.cli", "render", *args],
+        [sys.executable, "-P", "-m", "aquarium.cli", "render", *args],
         capture_output=True, text=True, timeout=300,
     )
 

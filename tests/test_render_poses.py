@@ -20,7 +20,7 @@ SIZE = (320, 180)
 
 def render(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-m", "aquarium.cli", "render", *args],
+        [sys.executable, "-P", "-m", "aquarium.cli", "render", *args],
         capture_output=True, text=True, timeout=300,
     )
 

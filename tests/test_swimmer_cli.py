@@ -86,6 +86,7 @@ def test_the_installed_command_exits_2_without_a_traceback(tmp_path):
     done = subprocess.run(
         [
             sys.executable,
+            "-P",  # the installed package, not the checkout in the working directory
             "-m",
             "aquarium.cli",
             "swim",
