@@ -35,7 +35,7 @@ import numpy as np
 from aquarium.body.shape import FishShape
 from aquarium.body.shape_file import shape_document, shape_from_document
 from aquarium.errors import AquariumError
-from aquarium.fileio import atomic_text
+from aquarium.fileio import atomic_text, read_json
 from aquarium.pose import ANGLES, POSITION, RY, from_file_units, to_file_units
 
 LABELS = ("deceleration", "acceleration", "left_turn", "right_turn")
@@ -394,19 +394,5 @@ def _kind(value) -> str:
 
 def read_library(path: os.PathLike | str) -> SegmentLibrary:
     """Read and validate ``library.json``; any defect raises one-line :class:`AquariumError`."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except FileNotFoundError:
-        raise AquariumError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise AquariumError(f"{path}: is a folder, not a file") from None
-    except (OSError, UnicodeDecodeError) as err:
-        raise AquariumError(f"{path}: cannot read ({err.__class__.__name__}: {err})") from None
-    try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as err:
-        raise AquariumError(
-            f"{path}: not JSON ({err.msg} at line {err.lineno} column {err.colno})"
-        ) from None
+    doc = read_json(path)
     return _Reader(path).library(doc)
