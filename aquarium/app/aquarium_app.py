@@ -152,7 +152,6 @@ class AquariumApp:
             self.camera.orbit(self.options.orbit_per_frame)
         t1 = time.perf_counter()
         self.sim.update(wall_seconds)
-        self._forget_missing_selection()
         t2 = time.perf_counter()
         commands = draw_panel(self.ui, self.sim, self.stats, self.camera.mode,
                               self.options.library_path, io.display_size[1])

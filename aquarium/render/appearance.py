@@ -9,7 +9,7 @@ own tint and may wear its pattern mirrored left-right, so repeats are hard to sp
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -109,22 +109,15 @@ class FishAppearance:
         """The looks of fish ``indices`` (M,) of this set, in that order (patterns shared):
         a window that adds and removes fish keeps each fish's looks."""
         indices = np.asarray(indices, dtype=np.int64)
-        return FishAppearance(
-            patterns=self.patterns, layer=self.layer[indices], mirror=self.mirror[indices],
-            tint=self.tint[indices], fin=self.fin[indices], specular=self.specular[indices],
-            shininess=self.shininess[indices], variety=self.variety[indices],
-        )
+        per_fish = ("layer", "mirror", "tint", "fin", "specular", "shininess", "variety")
+        return replace(self, **{name: getattr(self, name)[indices] for name in per_fish})
 
     def highlighted(self, index: int, gain: float) -> FishAppearance:
         """A copy with fish ``index``'s colours multiplied by ``gain`` (the selected fish)."""
-        tint = self.tint.copy()
+        tint, fin = self.tint.copy(), self.fin.copy()
         tint[index] = np.minimum(tint[index] * gain, 4.0)
-        fin = self.fin.copy()
         fin[index, :3] = np.minimum(fin[index, :3] * gain, 1.0)
-        return FishAppearance(
-            patterns=self.patterns, layer=self.layer, mirror=self.mirror, tint=tint, fin=fin,
-            specular=self.specular, shininess=self.shininess, variety=self.variety,
-        )
+        return replace(self, tint=tint, fin=fin)
 
     def info_rows(self) -> np.ndarray:
         """(K, 3, 4) float32 per-fish texels: (layer, mirror, specular, shininess),
