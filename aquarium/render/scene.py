@@ -17,6 +17,7 @@ from aquarium.body import FishModel
 from aquarium.render.appearance import FishAppearance, fish_appearance
 from aquarium.render.cameras import Camera
 from aquarium.render.context import RenderTarget
+from aquarium.render.features import SceneFeatures
 from aquarium.render.fish_pass import FishPass
 from aquarium.render.marker_pass import MarkerPass
 from aquarium.render.tank_pass import TankPass
@@ -48,6 +49,7 @@ class Scene:
     model : the fish body model (default: the 0.2 m carp).
     seed : seeds the gravel.
     lighting : light and water.
+    features : which additions to the bare tank are drawn (default: the minimal scene).
     """
 
     def __init__(
@@ -57,6 +59,7 @@ class Scene:
         model: FishModel | None = None,
         seed: int = 0,
         lighting: Lighting | None = None,
+        features: SceneFeatures | None = None,
     ):
         self.ctx = ctx
         # GL's defaults, set explicitly: every mesh here is wound counter-clockwise outside.
@@ -65,6 +68,7 @@ class Scene:
         self.tank = tank
         self.lighting = lighting or Lighting()
         self._lighting_with_fog = self.lighting
+        self.features = features if features is not None else SceneFeatures.minimal()
         self.frame_block = ctx.buffer(reserve=FRAME.dtype.itemsize, dynamic=True)
         self.tank_pass = TankPass(ctx, tank, seed=seed)
         self.fish = FishPass(ctx, model if model is not None else FishModel())
@@ -79,6 +83,11 @@ class Scene:
         base = self._lighting_with_fog
         self.lighting = base if fog else replace(base, extinction_per_m=0.0, depth_darkening=0.0)
         self.tank_pass.show_glass = glass
+        self.invalidate_background()
+
+    def set_features(self, features: SceneFeatures) -> None:
+        """Turn additions to the bare tank on or off (the window's panel toggles)."""
+        self.features = features
         self.invalidate_background()
 
     def set_fish_looks(self, n_fish: int, seed: int = 0) -> FishAppearance:
