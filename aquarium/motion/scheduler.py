@@ -34,6 +34,7 @@ from aquarium.motion import fish_random
 from aquarium.motion.avoidance import ALL_PAIRS_MAX, Avoidance, Placements
 from aquarium.motion.control_points import ARRIVE_RADIUS_M, ControlQueues
 from aquarium.motion.graph import SegmentGraph, build_graph
+from aquarium.motion.keep_out import clear_of_boxes
 from aquarium.motion.library import SegmentLibrary
 from aquarium.motion.scheduler_database import (
     SegmentDatabase,
@@ -105,6 +106,8 @@ class Scheduler:
     wall_margin_bl : distance G keeps from the glass, in body lengths.
     avoidance : fish keep clear of each other's planned frames where they can
         (:mod:`aquarium.motion.avoidance`); off, each fish swims as if alone.
+    keep_out : optional (m, 2, 3) boxes (lower, upper corner, m) of scenery; every fish's box
+        is cleared of them with its wall margin (:mod:`aquarium.motion.keep_out`).
 
     Raises AquariumError when the start is outside the tank or no segment fits there, and when
     no short cycle of the library can circle inside the tank (no recovery orbit).
@@ -127,7 +130,9 @@ class Scheduler:
         start: np.ndarray | None = None,
         wall_margin_bl: float = WALL_MARGIN_BODY_LENGTHS,
         avoidance: bool = True,
+        keep_out: np.ndarray | None = None,
     ):
+        self.keep_out = np.zeros((0, 2, 3)) if keep_out is None else np.asarray(keep_out)
         self.graph = source if isinstance(source, SegmentGraph) else build_graph(source)
         self.database: SegmentDatabase = build_database(self.graph)
         self.successors = move_table(self.database)
@@ -194,7 +199,8 @@ class Scheduler:
         """The boxes (n, 3), (n, 3) G of fish of ``body_length`` (n,) m must stay in."""
         tank = self.tank
         margin = (self.wall_margin_bl * body_length)[:, None]
-        lower, upper = tank.lower + margin, tank.upper - margin
+        lower, upper = clear_of_boxes(tank.lower + margin, tank.upper - margin, self.keep_out,
+                                      margin[:, 0])
         if np.any(lower >= upper):
             raise AquariumError(
                 f"tank {tank.width}x{tank.height}x{tank.depth} m is too small for fish of body "
@@ -303,7 +309,8 @@ class Scheduler:
             box = ", ".join(f"{a:.3g}..{b:.3g}" for a, b in zip(lo, hi, strict=True))
             raise AquariumError(
                 f"{name} ({', '.join(f'{v:g}' for v in point)}) is outside the swimmable space "
-                f"of fish {f} (x, y, z in {box} m: the tank minus the wall margin)"
+                f"of fish {f} (x, y, z in {box} m: the tank minus the wall margin"
+                f"{' and the scenery' if len(self.keep_out) else ''})"
             )
 
     # ---------------------------------------------------------------------------------------
