@@ -20,6 +20,7 @@ from aquarium.render.context import RenderTarget
 from aquarium.render.features import SceneFeatures
 from aquarium.render.fish_pass import FishPass
 from aquarium.render.marker_pass import MarkerPass
+from aquarium.render.scenery.scenery_pass import SceneryPass
 from aquarium.render.tank_pass import TankPass
 from aquarium.render.uniforms import FRAME
 from aquarium.tank import DEFAULT_TANK, Tank
@@ -47,7 +48,7 @@ class Scene:
     ctx : the GL context (offscreen or a window's).
     tank : the tank to draw.
     model : the fish body model (default: the 0.2 m carp).
-    seed : seeds the gravel.
+    seed : seeds the gravel and the scenery's layout.
     lighting : light and water.
     features : which additions to the bare tank are drawn (default: the minimal scene).
     """
@@ -71,6 +72,7 @@ class Scene:
         self.features = features if features is not None else SceneFeatures.minimal()
         self.frame_block = ctx.buffer(reserve=FRAME.dtype.itemsize, dynamic=True)
         self.tank_pass = TankPass(ctx, tank, seed=seed)
+        self.scenery = SceneryPass(ctx, tank, seed=seed)
         self.fish = FishPass(ctx, model if model is not None else FishModel())
         self.markers = MarkerPass(ctx)
         # The tank is static: for an unmoved camera its shaded pixels and depth are copied
@@ -121,9 +123,11 @@ class Scene:
         camera: Camera,
         poses: np.ndarray | None = None,
         lengths: np.ndarray | None = None,
+        time: float = 0.0,
     ) -> None:
         """Clear ``target`` and draw the tank with fish ``poses`` (K, 9) radians of
-        ``lengths`` (K,) m (None: the model's length) seen by ``camera``."""
+        ``lengths`` (K,) m (None: the model's length) seen by ``camera``; ``time`` (s) moves
+        what is animated (the plants)."""
         framebuffer = target.framebuffer if isinstance(target, RenderTarget) else target
         self.frame_block.write(self.frame_values(camera))
         self.frame_block.bind_to_uniform_block(FRAME.binding)
@@ -140,28 +144,45 @@ class Scene:
             fish.prepare(camera, poses, np.asarray(lengths, dtype=np.float64))
         else:
             fish.prepare(camera, np.zeros((0, 9)), np.zeros(0))
+        if self.features.plants:
+            self.scenery.set_plant_motion(time, poses)
         if cacheable and self._background_matches(key):
             self.ctx.copy_framebuffer(framebuffer, self._background[2])
             framebuffer.use()
             self.ctx.viewport = (0, 0, *camera.size)
-            fish.draw_bodies()
+            self._draw_moving()
         elif cacheable and key == self._last_key:
             # The camera has held still since the last frame: draw the tank alone once more
             # and keep it for the frames that follow.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
-            self.tank_pass.draw_opaque()
+            self._draw_static()
             self._store_background(framebuffer, key)
-            fish.draw_bodies()
+            self._draw_moving()
         else:
-            # A moving camera (or a target with IDs): the bodies first, so the tank's pixels
-            # behind them fail the depth test before they are shaded.
+            # A moving camera (or a target with IDs): what moves first, then the static parts
+            # front to back, so pixels behind nearer ones fail the depth test before they
+            # are shaded.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
-            fish.draw_bodies()
-            self.tank_pass.draw_opaque()
+            self._draw_moving()
+            self._draw_static()
         fish.draw_fins()
         self._last_key = key
+
+    def _draw_static(self) -> None:
+        """What the background cache holds: the scenery, the tank, the room."""
+        if self.features.scenery:
+            self.scenery.draw_static()
+        self.tank_pass.draw_opaque()
+        if self.features.room:
+            self.scenery.draw_room()
+
+    def _draw_moving(self) -> None:
+        """What is drawn afresh every frame, opaque: fish bodies and plants."""
+        self.fish.draw_bodies()
+        if self.features.plants:
+            self.scenery.draw_plants()
 
     def _clear(self, target: RenderTarget | moderngl.Framebuffer) -> None:
         if isinstance(target, RenderTarget):
@@ -209,6 +230,7 @@ class Scene:
     def release(self) -> None:
         self._release_background()
         self.tank_pass.release()
+        self.scenery.release()
         self.fish.release()
         self.markers.release()
         self.frame_block.release()

@@ -25,8 +25,8 @@ AIR_STONE_RADIUS_M = 0.018  # a squat cylinder 3.6 cm across
 AIR_STONE_HEIGHT_M = 0.016
 
 # Hard scenery stays below this fraction of the water's height (and below FLOOR_BAND_MAX_M).
-FLOOR_BAND_FRACTION = 0.13
-FLOOR_BAND_MAX_M = 0.06
+FLOOR_BAND_FRACTION = 0.17
+FLOOR_BAND_MAX_M = 0.08
 # Tall plants stand within this fraction of the depth from the back glass (at most BACK_BAND_MAX_M).
 BACK_BAND_FRACTION = 0.16
 BACK_BAND_MAX_M = 0.075
@@ -164,9 +164,9 @@ _ROCK_SPOTS = np.array([
     [0.05, -0.55, 0.60],
 ])
 ROCK_COLOURS = np.array([
-    [0.42, 0.40, 0.37],  # grey
-    [0.46, 0.39, 0.31],  # sandstone
-    [0.33, 0.32, 0.31],  # slate
+    [0.55, 0.53, 0.50],  # grey granite
+    [0.62, 0.52, 0.40],  # sandstone
+    [0.40, 0.40, 0.42],  # slate
 ])
 
 
@@ -174,7 +174,7 @@ def _rocks(tank: Tank, band: float, rng: np.random.Generator) -> tuple[Rock, ...
     rocks = []
     half = np.array([tank.width / 2, tank.depth / 2])
     for x, z, size in _ROCK_SPOTS:
-        roughness = rng.uniform(0.10, 0.16)
+        roughness = rng.uniform(0.20, 0.28)
         # Rocks are wider than tall; the noise can lift the top by (1 + roughness), and the
         # centre sits below the gravel so the rock's top is at most ``size * band``.
         ry = size * band / (1 + roughness) * rng.uniform(1.3, 1.6)
@@ -196,8 +196,8 @@ def _driftwood(tank: Tank, band: float, rng: np.random.Generator) -> Driftwood:
     s = np.linspace(0.0, 1.0, n)
     x = tank.width * (-0.02 + 0.36 * s)
     z = tank.depth * (0.26 - 0.18 * s + 0.10 * np.sin(np.pi * s))
-    thick = 0.26 * band
-    radius = thick * (1.0 - 0.55 * s) * (1 + 0.08 * np.sin(9 * s + rng.uniform(0, 6)))
+    thick = 0.36 * band
+    radius = thick * (1.0 - 0.55 * s) * (1 + 0.10 * np.sin(11 * s + rng.uniform(0, 6)))
     y = radius * 0.7 + 0.35 * band * s**2
     path = np.stack([x, y, z], axis=1)
     m = 6
@@ -213,10 +213,10 @@ def _driftwood(tank: Tank, band: float, rng: np.random.Generator) -> Driftwood:
 
 
 LEAF_GREENS = np.array([
-    [0.18, 0.42, 0.14],
-    [0.26, 0.52, 0.18],
-    [0.14, 0.34, 0.16],
-    [0.36, 0.50, 0.16],
+    [0.24, 0.55, 0.16],
+    [0.34, 0.66, 0.20],
+    [0.18, 0.44, 0.18],
+    [0.46, 0.62, 0.18],
 ])
 
 
@@ -226,27 +226,27 @@ def _plants(tank: Tank, band: float, rng: np.random.Generator) -> Plants:
     tall_max = PLANT_MAX_HEIGHT_FRACTION * tank.height
     clusters = []
     # Tall clusters along the back glass: (x fraction of the half width, leaves, height).
-    for cx, count, height in ((-0.30, 9, 1.0), (0.15, 7, 0.75), (0.85, 8, 0.9),
-                              (-0.62, 6, 0.6)):
+    for cx, count, height in ((-0.30, 14, 1.0), (0.15, 10, 0.75), (0.85, 12, 0.9),
+                              (-0.62, 9, 0.6)):
         clusters.append((cx, count, height * tall_max, True))
     # Low tufts on the floor, short enough for the floor band.
     for cx, cz in ((-0.80, 0.55), (0.10, 0.70), (0.62, 0.62), (-0.05, -0.10)):
-        clusters.append((cx, 6, 0.0, (cz,)))
+        clusters.append((cx, 9, 0.0, (cz,)))
     base, height, width, lean, phase, colour = [], [], [], [], [], []
     for cx, count, tall, where in clusters:
         is_tall = where is True
         for _ in range(count):
             if is_tall:
                 h = tall * rng.uniform(0.55, 1.0)
-                w = rng.uniform(0.010, 0.016)
+                w = rng.uniform(0.016, 0.026)
                 # Leaves lean forwards and sideways, but their tips stay in the back band
                 # (with the sway and push of Plants.reach) and inside the tank.
                 lz = rng.uniform(0.05, 0.3) * depth
-                lx = rng.uniform(-0.06, 0.06)
+                lx = rng.uniform(-0.08, 0.08)
                 bz = back + 0.01 + rng.uniform(0.0, 0.2) * depth
             else:
                 h = band * rng.uniform(0.45, 0.75)
-                w = rng.uniform(0.006, 0.010)
+                w = rng.uniform(0.008, 0.012)
                 lz = rng.uniform(-0.015, 0.015)
                 lx = rng.uniform(-0.015, 0.015)
                 bz = where[0] * tank.depth / 2 + rng.uniform(-0.02, 0.02)

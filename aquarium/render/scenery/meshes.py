@@ -100,8 +100,8 @@ def sine_noise(directions: np.ndarray, seed: int, waves: int = NOISE_WAVES) -> n
     rng = np.random.default_rng(seed)
     axes = rng.standard_normal((waves, 3))
     axes /= np.linalg.norm(axes, axis=1, keepdims=True)
-    frequency = rng.uniform(1.0, 7.0, waves)
-    amplitude = 1.0 / frequency
+    frequency = rng.uniform(1.0, 9.0, waves)
+    amplitude = frequency**-0.8
     phase = rng.uniform(0, 2 * np.pi, waves)
     value = np.sin(directions @ (axes * frequency[:, None]).T + phase) @ amplitude
     return value / amplitude.sum()
@@ -112,17 +112,17 @@ def rock_mesh(rock: Rock) -> Mesh:
     Triangles wholly under the gravel (y < 0) are left out."""
     unit, triangles = icosphere(3 if rock.radii.max() > LARGE_ROCK_M else 2)
     noise = sine_noise(unit, rock.seed)
-    # A flattened, slightly sharpened displacement reads as stone rather than a blob.
-    bump = np.sign(noise) * np.abs(noise) ** 0.8
+    # Ridged noise (creased where it crosses zero) reads as cracked stone rather than a blob.
+    bump = 1.0 - 2.0 * np.abs(noise) ** 0.7
     local = unit * (1 + rock.roughness * bump)[:, None] * rock.radii
     c, s = np.cos(rock.yaw), np.sin(rock.yaw)
     turn = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
     positions = local @ turn.T + rock.centre
     normals = vertex_normals(positions, triangles)
     grain = sine_noise(unit * 3.0, rock.seed + 1)  # faster variation: mineral speckle
-    shade = 0.80 + 0.25 * (bump + 1) / 2 + 0.08 * grain  # crevices (low bump) darker
+    shade = 0.62 + 0.42 * (bump + 1) / 2 + 0.10 * grain  # crevices (low bump) darker
     colours = rock.colour * shade[:, None]
-    algae = np.clip((normals[:, 1] - 0.55) / 0.45, 0, 1) * 0.45
+    algae = np.clip((normals[:, 1] - 0.75) / 0.25, 0, 1) * 0.3
     colours = colours * (1 - algae[:, None]) + np.array([0.25, 0.34, 0.15]) * algae[:, None]
     visible = (positions[triangles, 1] > 0).any(axis=1)
     return Mesh(positions, normals, np.clip(colours, 0, 1), triangles[visible])
@@ -166,10 +166,11 @@ def tube_mesh(path: np.ndarray, radius: np.ndarray, sides: int, seed: int) -> Me
     if _winding_inward(positions, triangles, path):
         triangles = triangles[:, ::-1].copy()
     normals = vertex_normals(positions, triangles)
-    streak = np.concatenate([np.tile(np.sin(3 * angle + rng.uniform(0, 6)), n), [0.0, 0.0]])
+    streak = np.concatenate([np.tile(np.sin(4 * angle + rng.uniform(0, 6)), n), [0.0, 0.0]])
     along = np.concatenate([np.repeat(np.linspace(0, 1, n), sides), [0.0, 1.0]])
-    base = np.array([0.42, 0.34, 0.26]) * (1.05 - 0.25 * along)[:, None]
-    colours = base * (0.9 + 0.12 * streak)[:, None]
+    # Bleached grey-brown, the grain's ridges lighter than its grooves.
+    base = np.array([0.55, 0.47, 0.38]) * (1.05 - 0.2 * along)[:, None]
+    colours = base * (0.85 + 0.2 * streak)[:, None]
     return Mesh(positions, normals, np.clip(colours, 0, 1), triangles)
 
 
