@@ -41,8 +41,10 @@ from aquarium.motion.library import SegmentLibrary
 from aquarium.pose import POSITION
 from aquarium.render.appearance import FishAppearance, fish_appearance
 from aquarium.render.context import RenderTarget
+from aquarium.render.features import SceneFeatures
 from aquarium.render.present_pass import PresentPass
 from aquarium.render.scene import Scene
+from aquarium.render.scenery.layout import scene_keep_out
 from aquarium.tank import DEFAULT_TANK, Tank
 
 MINIMISED_SLEEP_S = 0.05  # a minimised window polls at 20 Hz instead of spinning
@@ -73,6 +75,9 @@ class AppOptions:
     tank: Tank = DEFAULT_TANK
     orbit_per_frame: float = 0.0  # radians the camera turns each frame (benchmarks)
     profile: bool = False  # wait for the GL at each stage, so the breakdown is true
+    # --scene (whose default is full); the bare tank when built directly, as tests and
+    # benchmarks do, so that their fish swim the whole tank as before.
+    features: SceneFeatures = SceneFeatures.minimal()
 
 
 class AquariumApp:
@@ -82,13 +87,15 @@ class AquariumApp:
         self.options = options
         self.sim = Simulation(options.library, options.fish, tank=options.tank,
                               fish_length=options.fish_length, seed=options.seed,
-                              record=options.record_poses is not None)
+                              record=options.record_poses is not None,
+                              keep_out=scene_keep_out(options.features, options.tank,
+                                                      options.seed))
         self.window = Window(options.size, title)
         self.ctx = self.window.ctx
-        self.scene = Scene(self.ctx, options.tank, seed=options.seed)
+        self.scene = Scene(self.ctx, options.tank, seed=options.seed, features=options.features)
         self.looks_pool: FishAppearance = fish_appearance(LOOK_POOL, seed=options.seed)
         self.camera = CameraControl(tank=options.tank, mode=options.camera)
-        self.ui = UiState()
+        self.ui = UiState(features=options.features)
         self.picker = Picker(self.scene)
         self.present = PresentPass(self.ctx)
         self.target: RenderTarget | None = None
@@ -203,7 +210,8 @@ class AquariumApp:
         poses = self.sim.draw_poses()
         self._drawn_poses = poses
         self.scene.render(self.target, camera, poses if len(poses) else None,
-                          self.sim.lengths if len(poses) else None)
+                          self.sim.lengths if len(poses) else None,
+                          time=self.sim.frame / self.sim.clock.fps)
         self._draw_markers()
 
     def _update_looks(self) -> None:
@@ -281,6 +289,8 @@ class AquariumApp:
             self.sim.scheduler.clear_points(int(command.value))
         elif name == "scene_options":
             self.scene.set_options(fog=self.ui.fog, glass=self.ui.glass)
+        elif name == "scene_features":
+            self.scene.set_features(self.ui.features)
         else:
             raise ValueError(f"unknown command {name!r}")
 

@@ -138,7 +138,7 @@ class Controls:
             app.ui.message = "point refused: the click's ray does not meet the placement plane"
             return
         lower, upper = app.sim.swimmable(selected)
-        problem = refusal(point, lower, upper)
+        problem = refusal(point, lower, upper, scenery=len(app.sim.scheduler.keep_out) > 0)
         if problem is not None:
             app.ui.message = problem
             return

@@ -9,7 +9,7 @@ tank's centre, and it can be collapsed to its title bar.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from imgui_bundle import imgui, implot
@@ -22,6 +22,8 @@ from aquarium.pose import A0, A3, GX, RY, RZ
 PANEL_WIDTH = 330  # window pixels
 PLOT_HEIGHT = 110
 FISH_SLIDER_MAX = 1000  # the slider's range; more can be typed (ctrl+click)
+# The scene's features the panel toggles: (SceneFeatures field, checkbox label).
+FEATURE_TOGGLES = (("plants", "plants"), ("scenery", "rocks"), ("room", "room"))
 
 
 @dataclass(frozen=True)
@@ -129,6 +131,16 @@ def _view(ui: UiState, camera_mode: str, commands: list[Command]) -> None:
     glass_changed, ui.glass = imgui.checkbox("glass", ui.glass)
     if fog_changed or glass_changed:
         commands.append(Command("scene_options"))
+    features_changed = False
+    for number, (flag, label) in enumerate(FEATURE_TOGGLES):
+        if number:
+            imgui.same_line()
+        changed, on = imgui.checkbox(label, getattr(ui.features, flag))
+        if changed:
+            ui.features = replace(ui.features, **{flag: on})
+            features_changed = True
+    if features_changed:
+        commands.append(Command("scene_features"))
 
 
 def _capture(ui: UiState, stats: FrameStats, commands: list[Command]) -> None:

@@ -54,9 +54,11 @@ class PlacementPlane:
         return np.asarray(lines, dtype=np.float64).reshape(-1, 2, 3)
 
 
-def refusal(point: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> str | None:
+def refusal(
+    point: np.ndarray, lower: np.ndarray, upper: np.ndarray, scenery: bool = False
+) -> str | None:
     """Why ``point`` (3,) m cannot be a control point for a fish whose G must stay in
-    [lower, upper] (3,) m, or None when it can."""
+    [lower, upper] (3,) m (cleared of the ``scenery`` when true), or None when it can."""
     names = "xyz"
     for axis in range(3):
         v = point[axis]
@@ -65,5 +67,6 @@ def refusal(point: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> str | No
             limit = lower[axis] if v < lower[axis] else upper[axis]
             return (f"point refused: {names[axis]} = {v:+.3f} m is {side} the swimmable space "
                     f"({names[axis]} {lower[axis]:+.3f} to {upper[axis]:+.3f} m; the fish keeps "
-                    f"its distance from the glass), limit {limit:+.3f} m")
+                    f"its distance from the glass{' and the scenery' if scenery else ''}), "
+                    f"limit {limit:+.3f} m")
     return None

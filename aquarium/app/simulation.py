@@ -36,6 +36,7 @@ class Simulation:
     fish_length : body length (m) of every fish; None: the library's.
     seed : seeds the scheduler.
     record : keep a :class:`PoseLog` of every simulated frame (``--record-poses``).
+    keep_out : optional (m, 2, 3) scenery boxes the fish keep out of (the scheduler's).
     """
 
     def __init__(
@@ -47,12 +48,13 @@ class Simulation:
         fish_length: float | None = None,
         seed: int = 0,
         record: bool = False,
+        keep_out: np.ndarray | None = None,
     ):
         self.library = library
         self.tank = tank
         self.fish_length = fish_length
         self.scheduler = Scheduler(library, n_fish, tank=tank, body_length=fish_length,
-                                   seed=seed)
+                                   seed=seed, keep_out=keep_out)
         # The window draws a MotionSource like `aquarium render`; it is always scheduled here,
         # because selection and control points need the scheduler behind it.
         self.motion = ScheduledMotion(self.scheduler)
@@ -149,7 +151,8 @@ class Simulation:
 
     def swimmable(self, fish: int) -> tuple[np.ndarray, np.ndarray]:
         """(lower (3,), upper (3,)) metres: the box G of ``fish`` may visit (the tank minus
-        the scheduler's wall margin); control points outside it are refused."""
+        the scheduler's wall margin, cleared of the scenery); control points outside it are
+        refused."""
         return self.scheduler.lower[fish].copy(), self.scheduler.upper[fish].copy()
 
     def trail(self, fish: int) -> np.ndarray:

@@ -4,7 +4,9 @@ tests read it."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+from aquarium.render.features import SceneFeatures
 
 
 @dataclass
@@ -23,6 +25,9 @@ class UiState:
     show_markers: bool = True
     fog: bool = True
     glass: bool = True
+    # What the scene draws (--scene, then the panel's toggles; the fish keep out of the
+    # scenery the window started with even when it is hidden).
+    features: SceneFeatures = field(default_factory=SceneFeatures.minimal)
     panel_in_screenshot: bool = False
     show_panel: bool = True
     message: str = ""  # the last refusal or notice, shown in the panel

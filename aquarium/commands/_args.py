@@ -52,6 +52,25 @@ def tank(text: str) -> tuple[float, float, float]:
     return dims
 
 
+def add_scene(parser: argparse.ArgumentParser) -> None:
+    """``--scene full|minimal`` (default full): the aquarium's scenery, room and water effects,
+    or the bare tank."""
+    from aquarium.render.features import SCENE_NAMES
+
+    parser.add_argument("--scene", default="full", metavar="|".join(SCENE_NAMES),
+                        help="full (scenery, plants, the room, light and water effects) or "
+                        "minimal (the bare tank, fastest); default full")
+
+
+def scene(text: str):
+    """``"full"`` or ``"minimal"`` -> the :class:`~aquarium.render.features.SceneFeatures`."""
+    from aquarium.render.features import SCENE_NAMES, scene_features
+
+    if text not in SCENE_NAMES:
+        raise argparse.ArgumentTypeError(f"expected one of {', '.join(SCENE_NAMES)}, got {text!r}")
+    return scene_features(text)
+
+
 def positive_int(text: str) -> int:
     try:
         value = int(text)

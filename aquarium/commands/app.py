@@ -11,7 +11,14 @@ import argparse
 import os
 from pathlib import Path
 
-from aquarium.commands._args import in_range, non_negative_int, parse_option, positive_float
+from aquarium.commands._args import (
+    add_scene,
+    in_range,
+    non_negative_int,
+    parse_option,
+    positive_float,
+)
+from aquarium.commands._args import scene as parse_scene
 from aquarium.commands._args import size as parse_size
 from aquarium.errors import AquariumError
 from aquarium.fileio import check_writable
@@ -51,6 +58,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write every fish's pose at every simulated frame here on exit")
     parser.add_argument("--frames", default=None, metavar="N",
                         help="draw N frames, then exit (for tests and benchmarks)")
+    add_scene(parser)
 
 
 def options_from(args: argparse.Namespace):
@@ -65,6 +73,7 @@ def options_from(args: argparse.Namespace):
         raise AquariumError(f"--size: the window needs at least 320x240, got {args.size}")
     if args.camera not in CAMERAS:
         raise AquariumError(f"--camera: expected one of {', '.join(CAMERAS)}, got {args.camera!r}")
+    features = parse_option("--scene", args.scene, parse_scene)
     seed = int(in_range("--seed", parse_option("--seed", args.seed, non_negative_int), 0,
                         2**63 - 1))
     fish_length = None
@@ -87,7 +96,8 @@ def options_from(args: argparse.Namespace):
         library, library_path = read_default_library(), f"(packaged) {DEFAULT_LIBRARY_ASSET}"
     return AppOptions(library=library, library_path=library_path, fish=fish, size=size,
                       camera=args.camera, seed=seed, fish_length=fish_length,
-                      screenshot_dir=shots, record_poses=record, frames=frames)
+                      screenshot_dir=shots, record_poses=record, frames=frames,
+                      features=features)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -62,6 +62,7 @@ def register(subparsers) -> None:
                         "only, default 30; scheduled fish move at their library's rate)")
     parser.add_argument("--out", required=True, metavar="PATH",
                         help="output file: .png (one frame) or .mp4")
+    _args.add_scene(parser)
     parser.set_defaults(func=run)
 
 
@@ -89,6 +90,7 @@ def _options(args: argparse.Namespace) -> dict:
                                                           _args.positive_float),
         "video": suffix in VIDEO_SUFFIXES,
         "out": out,
+        "features": parse_option("--scene", args.scene, _args.scene),
     }
     sources = [name for name, given in (("--poses", args.poses is not None),
                                         ("--swimmer", args.swimmer),
@@ -138,10 +140,14 @@ def _motion(args: argparse.Namespace, options: dict):
     from aquarium.motion.library import read_library
     from aquarium.motion.scheduler import Scheduler
     from aquarium.motion.synthetic_library import read_default_library
+    from aquarium.render.scenery.layout import scene_keep_out
+    from aquarium.tank import DEFAULT_TANK
 
     library = read_library(args.library) if args.library is not None else read_default_library()
     return ScheduledMotion(Scheduler(library, options["fish"], body_length=options["fish_length"],
-                                     seed=options["seed"]))
+                                     seed=options["seed"],
+                                     keep_out=scene_keep_out(options["features"], DEFAULT_TANK,
+                                                             options["seed"])))
 
 
 def run(args: argparse.Namespace) -> int:

@@ -13,6 +13,7 @@ from aquarium.media import video_writer, write_png
 from aquarium.motion.source import MotionSource
 from aquarium.render.cameras import Camera, OrbitCamera, OrthoCamera
 from aquarium.render.context import RenderTarget, check_gl_error, create_offscreen_context
+from aquarium.render.features import SceneFeatures
 from aquarium.render.scene import Scene
 from aquarium.tank import DEFAULT_TANK, Tank
 
@@ -37,23 +38,30 @@ def render_to_file(
     tank: Tank = DEFAULT_TANK,
     samples: int = 4,
     progress: TextIO | None = None,
+    features: SceneFeatures | None = None,
 ) -> None:
     """Render ``frames`` frames of ``motion`` (None: an empty tank) into ``out`` (a PNG when
     ``video`` is false, else an MP4 at the motion's frame rate, 30 fps for an empty tank).
-    The fish's looks and the gravel derive from ``seed``."""
+    The fish's looks, the gravel and the scenery derive from ``seed``; ``features`` say what
+    is drawn (default: the minimal scene)."""
     ctx = create_offscreen_context()
     try:
-        scene = Scene(ctx, tank, seed=seed)
+        scene = Scene(ctx, tank, seed=seed, features=features)
         if motion is not None and motion.n_fish:
             scene.set_fish_looks(motion.n_fish, seed=seed)
         else:
             motion = None
         target = RenderTarget(ctx, size, samples=samples)
         view = camera_for(camera, size, tank)
+        fps = motion.fps if motion is not None else 30.0
+        drawn = 0
 
         def frame() -> np.ndarray:
+            nonlocal drawn
             poses = motion.step() if motion is not None else None
-            scene.render(target, view, poses, motion.lengths if poses is not None else None)
+            scene.render(target, view, poses, motion.lengths if poses is not None else None,
+                         time=drawn / fps)
+            drawn += 1
             image = target.read_rgb()
             check_gl_error(ctx, "render")
             return image
@@ -61,7 +69,6 @@ def render_to_file(
         if not video:
             write_png(out, frame())
             return
-        fps = motion.fps if motion is not None else 30.0
         with video_writer(out, size, fps) as writer:
             bar = tqdm(range(frames), desc=f"render {out.name}", unit="frame", file=progress,
                        disable=progress is None, leave=False)

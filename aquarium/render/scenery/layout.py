@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aquarium.render.features import SceneFeatures
 from aquarium.tank import Tank
 
 # The air stone lies on the floor near the back left corner, this fraction of the half width
@@ -306,3 +307,11 @@ def keep_out_boxes(layout: SceneryLayout) -> np.ndarray:
 def scenery_keep_out(tank: Tank, seed: int = 0) -> np.ndarray:
     """(m, 2, 3) the keep-out boxes of ``scenery_layout(tank, seed)``."""
     return keep_out_boxes(scenery_layout(tank, seed))
+
+
+def scene_keep_out(features: SceneFeatures, tank: Tank, seed: int = 0) -> np.ndarray | None:
+    """The keep-out boxes (m, 2, 3) fish avoid in a scene drawn with ``features``, or None when
+    it draws neither scenery nor plants (the fish then have the whole tank, as before)."""
+    if not (features.scenery or features.plants):
+        return None
+    return scenery_keep_out(tank, seed)

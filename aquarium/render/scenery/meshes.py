@@ -124,8 +124,7 @@ def rock_mesh(rock: Rock) -> Mesh:
     colours = rock.colour * shade[:, None]
     algae = np.clip((normals[:, 1] - 0.75) / 0.25, 0, 1) * 0.3
     colours = colours * (1 - algae[:, None]) + np.array([0.25, 0.34, 0.15]) * algae[:, None]
-    visible = (positions[triangles, 1] > 0).any(axis=1)
-    return Mesh(positions, normals, np.clip(colours, 0, 1), triangles[visible])
+    return Mesh(positions, normals, np.clip(colours, 0, 1), triangles)
 
 
 def tube_mesh(path: np.ndarray, radius: np.ndarray, sides: int, seed: int) -> Mesh:
@@ -209,10 +208,21 @@ def air_stone_mesh(top_centre: np.ndarray, sides: int = 16) -> Mesh:
     return Mesh(positions, normals, colours, np.vstack([side, top]).astype(np.int32))
 
 
+def rest_on_floor(mesh: Mesh) -> Mesh:
+    """``mesh`` cut off at the gravel (y = 0): points below it are lifted onto it (keeping
+    their normals, so the shading does not change) and triangles lying wholly on it dropped.
+    What sinks into the gravel must not show below the floor from a camera at its level."""
+    positions = mesh.positions.copy()
+    positions[:, 1] = np.maximum(positions[:, 1], 0.0)
+    keep = (positions[mesh.triangles, 1] > 0).any(axis=1)
+    return Mesh(positions, mesh.normals, mesh.colours, mesh.triangles[keep])
+
+
 def scenery_mesh(layout: SceneryLayout) -> Mesh:
     """Rocks, driftwood and the air stone as one mesh (the static, opaque scenery)."""
-    return merge([*(rock_mesh(r) for r in layout.rocks), driftwood_mesh(layout.driftwood),
-                  air_stone_mesh(layout.air_stone)])
+    return rest_on_floor(merge([*(rock_mesh(r) for r in layout.rocks),
+                                driftwood_mesh(layout.driftwood),
+                                air_stone_mesh(layout.air_stone)]))
 
 
 def leaf_template(segments: int = LEAF_SEGMENTS) -> np.ndarray:
