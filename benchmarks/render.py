@@ -7,7 +7,9 @@ level of detail, and where a frame's time goes (swimmer, ring frames, GL submiss
 
 ``fps`` holds the camera still, as a viewer mostly does: the scene then reuses the shaded tank
 from the previous frame. ``fps_moving_camera`` orbits the camera a little every frame, so the
-tank is drawn afresh each time: the figures for a viewer dragging the view.
+tank is drawn afresh each time: the figures for a viewer dragging the view. Both draw the
+minimal scene (the bare tank); ``fps_full_scene_moving`` draws the full scene (``--scene full``:
+scenery, plants, room and the water's effects, everything animated) with the camera moving.
 
     python benchmarks/render.py [--seconds 2.0] [--repeats 3]
 """
@@ -23,11 +25,14 @@ import numpy as np
 
 from aquarium.render.cameras import OrbitCamera
 from aquarium.render.context import RenderTarget, check_gl_error, create_offscreen_context
+from aquarium.render.features import SceneFeatures
 from aquarium.render.scene import Scene
 from aquarium.swimmer.swimmer import Swimmer
 
 SIZE = (1280, 720)
 CASES = {"empty": (0, 0.2), "1": (1, 0.2), "10": (10, 0.2), "100": (100, 0.2), "1000": (1000, 0.05)}
+FULL_SCENE_CASES = ("100", "1000")
+FPS = 30.0  # the animation's clock: frame n is drawn at time n / FPS
 
 
 ORBIT_RAD_PER_FRAME = 0.003  # the moving camera's yaw step
@@ -60,11 +65,11 @@ def measure(scene, target, camera, n_fish, length, seconds, repeats, moving=Fals
             lengths = swimmer.lengths if swimmer else None
             clock["swim"] += time.perf_counter() - start
             view = camera
+            step += 1
             if moving:
-                step += 1
                 view = dataclasses.replace(camera, yaw=camera.yaw + ORBIT_RAD_PER_FRAME * step)
             start = time.perf_counter()
-            scene.render(target, view, poses, lengths)
+            scene.render(target, view, poses, lengths, time=step / FPS)
             clock["submit"] += time.perf_counter() - start
             start = time.perf_counter()
             target.read_rgba()
@@ -113,6 +118,10 @@ def main() -> None:
     moving = {name: measure(scene, target, camera, n, length, args.seconds, args.repeats,
                             moving=True)
               for name, (n, length) in CASES.items()}
+    scene.set_features(SceneFeatures.full())
+    full = {name: measure(scene, target, camera, *CASES[name], args.seconds, args.repeats,
+                          moving=True)
+            for name in FULL_SCENE_CASES}
     print(json.dumps({
         "benchmark": "render",
         "size": list(SIZE),
@@ -121,6 +130,8 @@ def main() -> None:
         "fps_median": {name: r["median"] for name, r in results.items()},
         "fps_moving_camera": {name: r["best"] for name, r in moving.items()},
         "fps_moving_camera_median": {name: r["median"] for name, r in moving.items()},
+        "fps_full_scene_moving": {name: r["best"] for name, r in full.items()},
+        "fps_full_scene_moving_median": {name: r["median"] for name, r in full.items()},
         "fish_per_level": {name: r["per_level"] for name, r in results.items() if name != "empty"},
         "ms_per_frame": {name: r["ms"] for name, r in results.items()},
         "renderer": ctx.info["GL_RENDERER"],

@@ -63,6 +63,7 @@ BAD = [
     (["--fish-length", "-0.1"], "--fish-length"),
     (["--fish-length", "2"], "--fish-length"),
     (["--seed", "x"], "--seed"),
+    (["--scene", "lush"], "--scene"),
 ]
 
 
@@ -147,6 +148,7 @@ def test_render_schedules_fish_from_the_packaged_library_by_default(tmp_path):
     from aquarium.body.model import FishModel
     from aquarium.motion.scheduler import Scheduler
     from aquarium.motion.synthetic_library import read_default_library
+    from aquarium.render.scenery.layout import scenery_keep_out
     from aquarium.tank import DEFAULT_TANK
     from aquarium.views import OrthoView
 
@@ -158,8 +160,11 @@ def test_render_schedules_fish_from_the_packaged_library_by_default(tmp_path):
                  ("--fish", "0", "--out", str(empty))):
         result = render(*args, *common)
         assert result.returncode == 0, result.stderr
-    # Independently: the first frame of two fish scheduled from the packaged library.
-    poses = Scheduler(read_default_library(), 2, body_length=0.2, seed=3).advance()
+    # Independently: the first frame of two fish scheduled from the packaged library, out of
+    # the full scene's scenery.
+    keep_out = scenery_keep_out(DEFAULT_TANK, 3)
+    poses = Scheduler(read_default_library(), 2, body_length=0.2, seed=3,
+                      keep_out=keep_out).advance()
     view = OrthoView.fit_tank("top", size, DEFAULT_TANK)
     model = FishModel()
     mask = np.zeros(size[::-1], dtype=bool)
@@ -171,6 +176,26 @@ def test_render_schedules_fish_from_the_packaged_library_by_default(tmp_path):
     assert mask.sum() > 100
     assert changed[near].sum() / changed.sum() > 0.95  # the fish are where the scheduler put them
     assert scheduled.read_bytes() != swum.read_bytes()  # --swimmer moves them otherwise
+
+
+def test_each_scene_is_the_same_for_a_seed_and_minimal_is_the_bare_tank(tmp_path):
+    common = ("--fish", "3", "--size", "240x136", "--seed", "2")
+    files = {}
+    for name, scene in (("full", "full"), ("full2", "full"), ("default", None),
+                        ("minimal", "minimal"), ("minimal2", "minimal")):
+        files[name] = tmp_path / f"{name}.png"
+        extra = ("--scene", scene) if scene else ()
+        result = render(*common, *extra, "--out", str(files[name]))
+        assert result.returncode == 0, result.stderr
+    data = {name: path.read_bytes() for name, path in files.items()}
+    assert data["full"] == data["full2"] == data["default"]
+    assert data["minimal"] == data["minimal2"]
+    assert data["full"] != data["minimal"]
+    # The minimal scene is the bare tank: its corners show the dark background, the full
+    # scene's the room.
+    minimal = cv2.imread(str(files["minimal"])).astype(int)
+    full = cv2.imread(str(files["full"])).astype(int)
+    assert minimal[0, 0].max() < 20 and full[0, 0].max() > 40
 
 
 def test_motion_options_conflict_in_one_line(tmp_path):

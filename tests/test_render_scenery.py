@@ -194,6 +194,7 @@ def test_the_room_wall_shows_its_baked_light_and_the_void_without_it(full_scene)
     origin, edge_a, edge_b = (np.asarray(v, dtype=np.float64) for v in wall)
     cells = tuple(int(np.ceil(np.linalg.norm(e) * room.CELLS_PER_METRE)) for e in (edge_a, edge_b))
     vertices = np.unique(grid(origin, edge_a, edge_b, cells).round(9), axis=0)
+    assert len(vertices) == (cells[0] + 1) * (cells[1] + 1)
     pixels = camera.project(vertices)
     pad = room.STAND_OVERHANG_M + 0.01
     hidden = _ray_meets_box(camera.position, vertices, np.array([x0 - pad, floor_y, z0 - pad]),

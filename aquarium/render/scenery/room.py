@@ -24,7 +24,11 @@ WALL_GAP_M = 0.30  # from the back glass to the wall
 ROOM_HALF_WIDTH_M = 2.6
 ROOM_FRONT_M = 3.6  # from the tank's centre to the wall behind the viewer
 CEILING_M = 1.9  # above the tank's floor
-CELLS_PER_METRE = 9.0  # the glow and shading vary per vertex
+# The light varies per vertex: finely enough on the wall behind the tank for the lamp's glow
+# (LAMP_SIGMA_M), coarsely elsewhere, where it changes little (the room's triangles are paid
+# for every frame the camera moves, docs/GL-NOTES.md).
+CELLS_PER_METRE = 5.0
+COARSE_CELLS_PER_METRE = 1.5
 
 WALL_ALBEDO = np.array([0.62, 0.58, 0.52])  # warm off-white plaster
 FLOOR_ALBEDO = np.array([0.36, 0.25, 0.17])  # oiled oak
@@ -52,11 +56,12 @@ def room_light(positions: np.ndarray, normals: np.ndarray, tank: Tank) -> np.nda
     return (ambient + diffuse)[:, None] * np.ones(3) + glow[:, None] * LAMP_COLOUR
 
 
-def _quads(parts, albedo: np.ndarray, tank: Tank, lit: bool = True) -> Mesh:
+def _quads(parts, albedo: np.ndarray, tank: Tank,
+           cells_per_metre: float = CELLS_PER_METRE) -> Mesh:
     """Parallelograms (origin, edge_a, edge_b) gridded and lit; faces towards edge_a x edge_b."""
     positions, normals = [], []
     for origin, edge_a, edge_b in parts:
-        cells = tuple(max(1, int(np.ceil(np.linalg.norm(e) * CELLS_PER_METRE)))
+        cells = tuple(max(1, int(np.ceil(np.linalg.norm(e) * cells_per_metre)))
                       for e in (edge_a, edge_b))
         points = grid(np.asarray(origin, dtype=np.float64), np.asarray(edge_a, dtype=np.float64),
                       np.asarray(edge_b, dtype=np.float64), cells)
@@ -64,8 +69,8 @@ def _quads(parts, albedo: np.ndarray, tank: Tank, lit: bool = True) -> Mesh:
         positions.append(points)
         normals.append(np.tile(normal / np.linalg.norm(normal), (len(points), 1)))
     p, n = np.vstack(positions), np.vstack(normals)
-    light = room_light(p, n, tank) if lit else np.full((len(p), 3), 0.5)
-    return Mesh(p, n, np.clip(albedo * light, 0, 1), np.arange(len(p)).reshape(-1, 3))
+    colours = np.clip(albedo * room_light(p, n, tank), 0, 1)
+    return Mesh(p, n, colours, np.arange(len(p)).reshape(-1, 3))
 
 
 def box_faces(lower, upper, inward: bool = False) -> list:
@@ -92,7 +97,7 @@ def room_mesh(tank: Tank) -> Mesh:
     floor_y = -BASE_FRAME_M - STAND_HEIGHT_M
     room = box_faces((-ROOM_HALF_WIDTH_M, floor_y, z0 - WALL_GAP_M),
                      (ROOM_HALF_WIDTH_M, CEILING_M, ROOM_FRONT_M), inward=True)
-    walls = room[:4]  # behind the viewer, behind the tank, left, right
+    behind_viewer, behind_tank, left, right = room[:4]
     o = STAND_OVERHANG_M
     stand = box_faces((x0 - o, floor_y, z0 - o), (x1 + o, -BASE_FRAME_M, z1 + o))[:5]
     f = FRAME_M
@@ -101,10 +106,12 @@ def room_mesh(tank: Tank) -> Mesh:
     bars = [((x0 - f, h, z1), (x1 + f, h + f, z1 + f)), ((x0 - f, h, z0 - f), (x1 + f, h + f, z0)),
             ((x0 - f, h, z0), (x0, h + f, z1)), ((x1, h, z0), (x1 + f, h + f, z1))]
     top = [face for lo, hi in bars for face in box_faces(lo, hi)[:5]]
+    coarse = COARSE_CELLS_PER_METRE
     return merge([
-        _quads(walls, WALL_ALBEDO, tank),
-        _quads([room[5]], FLOOR_ALBEDO, tank),
-        _quads([room[4]], CEILING_ALBEDO, tank),
+        _quads([behind_tank], WALL_ALBEDO, tank),
+        _quads([behind_viewer, left, right], WALL_ALBEDO, tank, coarse),
+        _quads([room[5]], FLOOR_ALBEDO, tank, coarse),
+        _quads([room[4]], CEILING_ALBEDO, tank, coarse),
         _quads(stand, STAND_ALBEDO, tank),
         _quads(base + top, FRAME_ALBEDO, tank),
     ])
