@@ -4,8 +4,9 @@ The bare tank (the minimal scene) against it plus the scenery (rocks, driftwood,
 plus the plants, plus the room, and plus all three, with 100 fish of 0.2 m and 1000 of
 0.05 m swum by the swimmer, the camera orbiting a little every frame (so nothing comes from
 the background cache) or held still, one readback a frame. Variants take turns within each
-repeat, so machine load shifts hit them alike. Prints ONE JSON line: ms per frame, best and
-median over the repeats, per case and variant.
+repeat, so machine load shifts hit them alike. Prints ONE JSON line: wall ms per frame and
+CPU ms per frame (the process's, llvmpipe's threads included: steadier than the wall clock on a
+shared machine), best and median over the repeats, per case and variant.
 
     python benchmarks/scenery.py [--seconds 1.5] [--repeats 5]
 """
@@ -41,9 +42,9 @@ CASES = {"100_moving": (100, 0.2, True), "1000_moving": (1000, 0.05, True),
          "100_still": (100, 0.2, False)}
 
 
-def run(scene, target, camera, swimmer, seconds, moving, step0) -> tuple[float, int]:
-    """ms per frame over ``seconds``; returns it and the next frame number."""
-    frames, step, start = 0, step0, time.perf_counter()
+def run(scene, target, camera, swimmer, seconds, moving, step0) -> tuple[float, float, int]:
+    """Wall and CPU ms per frame over ``seconds``, and the next frame number."""
+    frames, step, start, cpu = 0, step0, time.perf_counter(), time.process_time()
     while time.perf_counter() - start < seconds:
         step += 1
         view = camera
@@ -52,7 +53,8 @@ def run(scene, target, camera, swimmer, seconds, moving, step0) -> tuple[float, 
         scene.render(target, view, swimmer.step(), swimmer.lengths, time=step / FPS)
         target.read_rgba()
         frames += 1
-    return 1000 * (time.perf_counter() - start) / frames, step
+    return (1000 * (time.perf_counter() - start) / frames,
+            1000 * (time.process_time() - cpu) / frames, step)
 
 
 def main() -> None:
@@ -69,18 +71,23 @@ def main() -> None:
     for case, (n_fish, length, moving) in CASES.items():
         swimmer = Swimmer(n_fish, body_length=length, seed=0)
         scene.set_fish_looks(n_fish, seed=0)
-        times: dict[str, list[float]] = {name: [] for name in VARIANTS}
+        wall: dict[str, list[float]] = {name: [] for name in VARIANTS}
+        cpu: dict[str, list[float]] = {name: [] for name in VARIANTS}
         step = 0
         for features in VARIANTS.values():  # warm every program and buffer
             scene.set_features(features)
-            _, step = run(scene, target, camera, swimmer, 0.2, moving, step)
+            *_, step = run(scene, target, camera, swimmer, 0.2, moving, step)
         for _ in range(args.repeats):
             for name, features in VARIANTS.items():
                 scene.set_features(features)
-                ms, step = run(scene, target, camera, swimmer, args.seconds, moving, step)
-                times[name].append(ms)
-        results[case] = {name: {"best": round(min(t), 2), "median": round(float(np.median(t)), 2)}
-                         for name, t in times.items()}
+                ms, cpu_ms, step = run(scene, target, camera, swimmer, args.seconds, moving, step)
+                wall[name].append(ms)
+                cpu[name].append(cpu_ms)
+        results[case] = {name: {"best": round(min(wall[name]), 2),
+                                "median": round(float(np.median(wall[name])), 2),
+                                "cpu_best": round(min(cpu[name]), 2),
+                                "cpu_median": round(float(np.median(cpu[name])), 2)}
+                         for name in VARIANTS}
     check_gl_error(ctx, "benchmark")
     print(json.dumps({
         "benchmark": "scenery",

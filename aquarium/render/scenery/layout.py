@@ -11,7 +11,7 @@ Array shapes are stated per field; lengths are metres, angles radians.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -78,7 +78,7 @@ class Plants:
     """P leaves, each a ribbon bent in the vertex shader: ``base`` (P, 3) where it leaves the
     gravel, ``height`` (P,), ``width`` (P,) at the base, ``lean`` (P, 2) the horizontal offset
     (x, z) of its tip at rest (the leaf curves into it), ``phase`` (P,) of its sway, ``colour``
-    (P, 3) albedo."""
+    (P, 3) albedo, ``cluster`` (P,) int the plant it belongs to."""
 
     base: np.ndarray
     height: np.ndarray
@@ -86,6 +86,7 @@ class Plants:
     lean: np.ndarray
     phase: np.ndarray
     colour: np.ndarray
+    cluster: np.ndarray
 
     def __len__(self) -> int:
         return len(self.height)
@@ -106,6 +107,13 @@ class Plants:
         lower = self.base - np.stack([reach[:, 0], np.zeros(len(self)), reach[:, 0]], axis=1)
         upper = self.base + np.stack([reach[:, 0], self.height, reach[:, 1]], axis=1)
         return np.stack([np.maximum(lower, tank.lower), np.minimum(upper, tank.upper)], axis=1)
+
+    def cluster_bounds(self, tank: Tank) -> np.ndarray:
+        """(C, 2, 3) the box round each plant's leaves' boxes."""
+        boxes = self.bounds(tank)
+        return np.array([[boxes[self.cluster == c, 0].min(axis=0),
+                          boxes[self.cluster == c, 1].max(axis=0)]
+                         for c in np.unique(self.cluster)])
 
 
 @dataclass(frozen=True)
@@ -233,8 +241,8 @@ def _plants(tank: Tank, band: float, rng: np.random.Generator) -> Plants:
     # Low tufts on the floor, short enough for the floor band.
     for cx, cz in ((-0.80, 0.55), (0.10, 0.70), (0.62, 0.62), (-0.05, -0.10)):
         clusters.append((cx, 9, 0.0, (cz,)))
-    base, height, width, lean, phase, colour = [], [], [], [], [], []
-    for cx, count, tall, where in clusters:
+    base, height, width, lean, phase, colour, cluster = [], [], [], [], [], [], []
+    for number, (cx, count, tall, where) in enumerate(clusters):
         is_tall = where is True
         for _ in range(count):
             if is_tall:
@@ -258,8 +266,10 @@ def _plants(tank: Tank, band: float, rng: np.random.Generator) -> Plants:
             lean.append((lx, lz))
             phase.append(rng.uniform(0, 2 * np.pi))
             colour.append(LEAF_GREENS[rng.integers(len(LEAF_GREENS))] * rng.uniform(0.85, 1.15))
+            cluster.append(number)
     plants = Plants(base=np.array(base), height=np.array(height), width=np.array(width),
-                    lean=np.array(lean), phase=np.array(phase), colour=np.array(colour))
+                    lean=np.array(lean), phase=np.array(phase), colour=np.array(colour),
+                    cluster=np.array(cluster))
     return _inside(plants, tank, band, depth)
 
 
@@ -274,8 +284,7 @@ def _inside(plants: Plants, tank: Tank, band: float, depth: float) -> Plants:
     lo = np.where(tall, tank.lower[2] + margin, tank.lower[2] + reach[:, 0] + margin)
     hi = np.where(tall, tank.lower[2] + depth - reach[:, 1], tank.upper[2] - reach[:, 1] - margin)
     base[:, 2] = np.clip(base[:, 2], lo, np.maximum(lo, hi))
-    return Plants(base=base, height=plants.height, width=plants.width, lean=plants.lean,
-                  phase=plants.phase, colour=plants.colour)
+    return replace(plants, base=base)
 
 
 def keep_out_boxes(layout: SceneryLayout) -> np.ndarray:

@@ -43,18 +43,17 @@ def leaf_instances(layout: SceneryLayout) -> np.ndarray:
     ]).astype(np.float32)
 
 
-def pushing_fish(poses: np.ndarray | None, plant_boxes: np.ndarray) -> np.ndarray:
+def pushing_fish(poses: np.ndarray | None, boxes: np.ndarray) -> np.ndarray:
     """(PUSHING_FISH, 4) float32: G of the fish nearest the plants among ``poses`` (K, 9)
-    with w = 1, unused rows 0; only fish within the push radius of some leaf's box count.
-
-    ``plant_boxes`` (P, 2, 3) are the leaves' boxes (``Plants.bounds``)."""
+    with w = 1, unused rows 0; only fish within the push radius of one of ``boxes`` (n, 2, 3)
+    count (the plant clusters' boxes: with 1000 fish, one box a leaf would cost ~5 ms)."""
     out = np.zeros((PUSHING_FISH, 4), dtype=np.float32)
     if poses is None or not len(poses):
         return out
     g = np.asarray(poses)[:, :3]
     # Distance from each G to each box: the length of how far it lies outside along each axis.
-    outside = np.maximum(plant_boxes[None, :, 0] - g[:, None], 0.0) + np.maximum(
-        g[:, None] - plant_boxes[None, :, 1], 0.0)
+    outside = np.maximum(boxes[None, :, 0] - g[:, None], 0.0) + np.maximum(
+        g[:, None] - boxes[None, :, 1], 0.0)
     distance = np.linalg.norm(outside, axis=2).min(axis=1)  # (K,)
     near = np.flatnonzero(distance < PUSH_RADIUS_M)
     if len(near) > PUSHING_FISH:
@@ -70,7 +69,7 @@ class SceneryPass:
     def __init__(self, ctx: moderngl.Context, tank: Tank, seed: int = 0):
         self.ctx = ctx
         self.layout = scenery_layout(tank, seed)
-        self.plant_boxes = self.layout.plants.bounds(tank)
+        self.plant_boxes = self.layout.plants.cluster_bounds(tank)
         self.static = create_program(
             ctx, "scenery.vert", "scenery.frag",
             attributes=(attr.POSITION, attr.NORMAL, attr.COLOUR))
