@@ -212,10 +212,10 @@ def _driftwood(tank: Tank, band: float, rng: np.random.Generator) -> Driftwood:
     m = 6
     t = np.linspace(0.0, 1.0, m)
     start = path[4]
-    direction = np.array([0.45, 0.0, -0.9])
-    branch_radius = radius[4] * 0.7 * (1.0 - 0.7 * t)
-    top = band - branch_radius[-1]
-    branch = start + np.outer(t, direction * 0.22 * tank.depth)
+    direction = np.array([0.55, 0.0, -0.85])
+    branch_radius = radius[4] * 0.65 * (1.0 - 0.6 * t)
+    top = 0.8 * band - branch_radius[-1]
+    branch = start + np.outer(t, direction * 0.30 * tank.depth)
     branch[:, 1] = start[1] + (top - start[1]) * np.sin(0.5 * np.pi * t)
     return Driftwood(path=path, radius=radius, branch_path=branch, branch_radius=branch_radius,
                      seed=int(rng.integers(2**31)))

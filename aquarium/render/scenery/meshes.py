@@ -27,7 +27,7 @@ from aquarium.render.scenery.layout import (
 # (about as many pixels per triangle either way at 1280x720).
 LARGE_ROCK_M = 0.07
 NOISE_WAVES = 24  # sine waves summed into a rock's displacement
-WOOD_SIDES = 9
+WOOD_SIDES = 10
 
 
 @dataclass(frozen=True)
@@ -119,8 +119,12 @@ def rock_mesh(rock: Rock) -> Mesh:
     turn = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
     positions = local @ turn.T + rock.centre
     normals = vertex_normals(positions, triangles)
-    grain = sine_noise(unit * 3.0, rock.seed + 1)  # faster variation: mineral speckle
-    shade = 0.62 + 0.42 * (bump + 1) / 2 + 0.10 * grain  # crevices (low bump) darker
+    grain = sine_noise(unit * 6.0, rock.seed + 1)  # faster variation: mineral speckle
+    strata = np.sin(local[:, 1] / rock.radii[1] * 9.0 + 2.0 * grain)  # bedding planes
+    shade = 0.58 + 0.42 * (bump + 1) / 2 + 0.16 * grain + 0.06 * strata  # crevices darker
+    # Darker where the rock meets the gravel: little light reaches in under it.
+    lift = np.clip((positions[:, 1] + 0.004) / (0.35 * rock.radii[1]), 0.0, 1.0)
+    shade *= 0.55 + 0.45 * lift
     colours = rock.colour * shade[:, None]
     algae = np.clip((normals[:, 1] - 0.75) / 0.25, 0, 1) * 0.3
     colours = colours * (1 - algae[:, None]) + np.array([0.25, 0.34, 0.15]) * algae[:, None]
@@ -165,11 +169,15 @@ def tube_mesh(path: np.ndarray, radius: np.ndarray, sides: int, seed: int) -> Me
     if _winding_inward(positions, triangles, path):
         triangles = triangles[:, ::-1].copy()
     normals = vertex_normals(positions, triangles)
-    streak = np.concatenate([np.tile(np.sin(4 * angle + rng.uniform(0, 6)), n), [0.0, 0.0]])
     along = np.concatenate([np.repeat(np.linspace(0, 1, n), sides), [0.0, 1.0]])
+    around = np.concatenate([np.tile(angle, n), [0.0, 0.0]])
+    # The grain: grooves along the wood that wander a little, and knots (darker) where the
+    # radius swells.
+    groove = np.sin(5 * around + 3 * np.sin(6 * along + rng.uniform(0, 6)))
+    swelling = np.concatenate([knot.ravel() - 1, [0.0, 0.0]]) / WOOD_KNOT
     # Bleached grey-brown, the grain's ridges lighter than its grooves.
-    base = np.array([0.55, 0.47, 0.38]) * (1.05 - 0.2 * along)[:, None]
-    colours = base * (0.85 + 0.2 * streak)[:, None]
+    base = np.array([0.58, 0.50, 0.40]) * (1.05 - 0.2 * along)[:, None]
+    colours = base * (0.82 + 0.18 * groove - 0.12 * np.clip(swelling, 0, 1))[:, None]
     return Mesh(positions, normals, np.clip(colours, 0, 1), triangles)
 
 
