@@ -179,6 +179,7 @@ def test_ctrl_c_completes_the_recording_and_the_pose_log(display, tmp_path):
     (["--library", "missing.json"], "missing.json"),
     (["--screenshot-dir", "nowhere"], "nowhere"),
     (["--size", "10x10"], "--size"),
+    (["--scene", "lush"], "--scene"),
 ])
 def test_bad_arguments_are_one_line_before_a_window_opens(display, tmp_path, args, words):
     env = {**os.environ, "DISPLAY": display}
