@@ -4,7 +4,8 @@ The bare tank (the minimal scene) against it plus the scenery (rocks, driftwood,
 plus the plants, plus the room, and plus all three, with 100 fish of 0.2 m and 1000 of
 0.05 m swum by the swimmer, the camera orbiting a little every frame (so nothing comes from
 the background cache) or held still, one readback a frame. Variants take turns within each
-repeat, so machine load shifts hit them alike. Prints ONE JSON line: wall ms per frame and
+repeat, in a seeded random order (a fixed order measured the last variant slower), so machine
+load shifts hit them alike. Prints ONE JSON line: wall ms per frame and
 CPU ms per frame (the process's, llvmpipe's threads included: steadier than the wall clock on a
 shared machine), best and median over the repeats, per case and variant.
 
@@ -77,9 +78,10 @@ def main() -> None:
         for features in VARIANTS.values():  # warm every program and buffer
             scene.set_features(features)
             *_, step = run(scene, target, camera, swimmer, 0.2, moving, step)
+        order = np.random.default_rng(0)
         for _ in range(args.repeats):
-            for name, features in VARIANTS.items():
-                scene.set_features(features)
+            for name in order.permutation(list(VARIANTS)):
+                scene.set_features(VARIANTS[name])
                 ms, cpu_ms, step = run(scene, target, camera, swimmer, args.seconds, moving, step)
                 wall[name].append(ms)
                 cpu[name].append(cpu_ms)

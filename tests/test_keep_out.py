@@ -84,3 +84,10 @@ def test_a_control_point_in_a_rock_is_refused(library):
         scheduler.queue_point(0, point)
     free = Scheduler(library, 2, seed=1)
     free.queue_point(0, free.lower[0] + [0.1, 0.05, 0.1])  # the same tank without scenery
+
+
+def test_fish_too_large_for_the_space_above_the_scenery_are_one_line_naming_it(library):
+    boxes = keep_out_boxes(scenery_layout(DEFAULT_TANK, seed=0))
+    Scheduler(library, 1, body_length=0.4)  # the bare tank has room to circle
+    with pytest.raises(AquariumError, match="above its scenery.*no scenery"):
+        Scheduler(library, 1, body_length=0.4, keep_out=boxes)

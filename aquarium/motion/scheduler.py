@@ -156,10 +156,13 @@ class Scheduler:
             db, max_radius=float(room[[0, 2]].min() / 2), max_height=float(room[1])
         )
         if not len(self.orbits.first):
+            scenery, no_scenery = ((" above its scenery", ", no scenery (the minimal scene)")
+                                   if len(self.keep_out) else ("", ""))
             raise AquariumError(
                 f"no cycle of the segment library turns tightly enough to circle inside the tank "
-                f"{tank.width}x{tank.height}x{tank.depth} m (needed to keep fish inside it for "
-                "ever); use a larger tank, smaller fish or a library with more turns"
+                f"{tank.width}x{tank.height}x{tank.depth} m{scenery} (needed to keep fish inside "
+                f"it for ever); use a larger tank, smaller fish{no_scenery} or a library with "
+                "more turns"
             )
         self.paths = build_paths(db, self.orbits)
         self.bounds = sector_bounds(db, self.paths)
