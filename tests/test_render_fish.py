@@ -284,3 +284,45 @@ def test_moving_still_and_cached_frames_draw_the_same_picture(ctx, scene):
     assert (np.abs(moved - empty).max(axis=2) > 30).mean() > 0.05  # the fish are there
     for picture in (first_still, cached):
         assert np.abs(picture - moved).max() <= 1
+
+
+def test_a_clipped_frame_matches_inside_and_leaves_the_kept_tank_whole(ctx, scene):
+    # A window's opaque panel covers the left of the view: frames drawn with ``visible`` must
+    # equal the full picture inside it, and the tank kept from a clipped still frame must give
+    # a full frame (a screenshot) identical to one never clipped.
+    camera = OrbitCamera.fit_tank((320, 180))
+    target = RenderTarget(ctx, camera.size)
+    n = 10
+    scene.set_fish_looks(n, seed=3)
+    rng = np.random.default_rng(3)
+    poses = np.zeros((n, 9))
+    poses[:, :3] = rng.uniform([-0.4, 0.05, -0.15], [0.4, 0.4, 0.15], (n, 3))
+    poses[:, 3] = rng.uniform(-np.pi, np.pi, n)
+    lengths = np.full(n, 0.2)
+    left = 90
+    visible = (left, 0, camera.size[0] - left, camera.size[1])
+    moved = dataclasses.replace(camera, yaw=camera.yaw + 0.2)
+    try:
+        scene.render(target, moved, poses, lengths)
+        scene.render(target, camera, poses, lengths)
+        reference = target.read_rgb().astype(int)
+        scene.render(target, moved, poses, lengths, visible=visible)  # moving, clipped
+        moving_clipped = target.read_rgb().astype(int)
+        scene.render(target, camera, poses, lengths, visible=visible)  # still: tank kept
+        still_clipped = target.read_rgb().astype(int)
+        scene.render(target, camera, poses, lengths, visible=visible)  # from the kept tank
+        cached_clipped = target.read_rgb().astype(int)
+        scene.render(target, camera, poses, lengths)  # a screenshot: the whole view
+        whole = target.read_rgb().astype(int)
+    finally:
+        target.release()
+    # read_rgb is top row first; GL x is the column, so the clip is on the columns.
+    for picture in (still_clipped, cached_clipped):
+        assert np.abs(picture[:, left:] - reference[:, left:]).max() <= 1
+    assert np.abs(whole - reference).max() <= 1
+    # A moving camera draws nothing left of the clip: only the cleared background is there,
+    # where the full picture has the tank.
+    background = np.round(np.asarray(scene.lighting.background) * 255)
+    assert np.abs(moving_clipped[:, :left] - background).max() <= 1
+    assert np.abs(reference[:, :left] - background).max() > 30
+    assert np.abs(moving_clipped[:, left:] - reference[:, left:]).max() > 0  # the view moved

@@ -6,10 +6,15 @@ One frame, in order (the loop of imgui-bundle's backend examples):
 2. ImGui gets the events and starts its frame; only then are its capture flags current, so the
    events it does not want go to the camera, picking and placement (``controls``).
 3. The simulation advances by the wall time that passed (a fixed-step clock).
-4. The panel is laid out; it returns commands, carried out here.
-5. The scene, markers, plane grid and trail are drawn into an offscreen colour target (where the
+4. The scene, markers, plane grid and trail are drawn into an offscreen colour target (where the
    scene keeps its cached tank); screenshots and recording read it there, without the panel.
-6. ImGui draws on top, and the target is copied into the window and swapped.
+   The commands are flushed, so a software rasteriser draws them on its threads while:
+5. the panel is laid out (on the CPU); it returns commands, carried out here (they show from
+   the next frame on).
+6. The target is copied into the window, ImGui draws on top, and the window is swapped.
+
+The panel is opaque and covers the window's left edge, so outside captures the scene and the
+copy skip the pixels under it (on llvmpipe every pixel costs).
 
 Drawing into a target and copying it costs one full-screen pass (~1.3 ms at 720p on llvmpipe),
 where drawing into the window directly would copy the cached tank *and its depth* into the
@@ -31,7 +36,7 @@ from aquarium.app.camera_control import CameraControl
 from aquarium.app.controls import Controls
 from aquarium.app.imgui_input import ImGuiInput
 from aquarium.app.imgui_renderer import ImGuiRenderer
-from aquarium.app.panel import Command, FrameStats, draw_panel
+from aquarium.app.panel import Command, FrameStats, draw_panel, opaque_panel_style
 from aquarium.app.picking import Picker
 from aquarium.app.placement import PlacementPlane
 from aquarium.app.simulation import Simulation
@@ -103,6 +108,7 @@ class AquariumApp:
         implot.create_context()
         io = imgui.get_io()
         io.set_ini_filename("")  # no imgui.ini beside the user's files
+        opaque_panel_style()
         self.imgui_input = ImGuiInput(io)
         self.imgui_renderer = ImGuiRenderer(self.ctx)
         self.controls = Controls(self)
@@ -153,29 +159,54 @@ class AquariumApp:
         t1 = time.perf_counter()
         self.sim.update(wall_seconds)
         t2 = time.perf_counter()
+        # A capture reads the whole 3D view; otherwise what the opaque panel covers is left
+        # undrawn (the panel's rectangle is last frame's: it only moves when it is collapsed
+        # or the window is resized, and either shows at most one frame late).
+        capturing = self._screenshot_pending or self.recorder is not None
+        visible = None if capturing or self.ui.panel_in_screenshot else self._beside_panel(size)
+        self._draw_scene(size, visible)
+        # The rasteriser draws the scene on its threads while the panel is laid out.
+        self.window.flush()
+        self._finish_gl()
+        t3 = time.perf_counter()
         commands = draw_panel(self.ui, self.sim, self.stats, self.camera.mode,
                               self.options.library_path, io.display_size[1])
         for command in commands:
             self.execute(command)
         self._draw_labels(size)
-        t3 = time.perf_counter()
-        self._draw_scene(size)
-        self._finish_gl()
-        t4 = time.perf_counter()
         imgui.render()
         if self.ui.panel_in_screenshot:
             self.imgui_renderer.render(imgui.get_draw_data(), self.target.framebuffer)
-            self._capture()
-        else:
-            self._capture()
-            self.imgui_renderer.render(imgui.get_draw_data(), self.target.framebuffer)
+        self._capture()
+        self._finish_gl()
+        t4 = time.perf_counter()
+        self.present.draw(self.target.colour, self.ctx.screen, visible)
         self._finish_gl()
         t5 = time.perf_counter()
-        self.present.draw(self.target.colour, self.ctx.screen)
+        if not self.ui.panel_in_screenshot:
+            self.imgui_renderer.render(imgui.get_draw_data(), self.ctx.screen)
+            self._finish_gl()
+        t6 = time.perf_counter()
         self.window.swap()
         self._finish_gl()
-        t6 = time.perf_counter()
-        self._update_stats(wall_seconds, t1 - t0 + t3 - t2 + t5 - t4, t2 - t1, t4 - t3, t6 - t5)
+        t7 = time.perf_counter()
+        self._update_stats(wall_seconds, t1 - t0 + t4 - t3 + t6 - t5, t2 - t1, t3 - t2,
+                           t5 - t4 + t7 - t6)
+
+    def _beside_panel(self, size: tuple[int, int]) -> tuple[int, int, int, int] | None:
+        """The 3D view's pixels right of the panel (GL x, y, width, height), when the panel
+        covers the window's whole left edge; None: the whole view is seen."""
+        rect = self.ui.panel_rect
+        window = self.window.window_size
+        if rect is None or not window[0]:
+            return None
+        x0, y0, x1, y1 = rect
+        if x0 > 0 or y0 > 0 or y1 < window[1]:
+            return None  # collapsed to its title bar
+        left = int(x1 * size[0] / window[0])  # the pixels fully under the panel
+        if left >= size[0]:
+            return None
+        return (left, 0, size[0] - left, size[1])
 
     def _finish_gl(self) -> None:
         if self.options.profile:
@@ -193,7 +224,8 @@ class AquariumApp:
 
     # -- drawing ---------------------------------------------------------------------------
 
-    def _draw_scene(self, size: tuple[int, int]) -> None:
+    def _draw_scene(self, size: tuple[int, int],
+                    visible: tuple[int, int, int, int] | None) -> None:
         if self.target is None or self.target.size != size:
             if self.target is not None:
                 self.target.release()
@@ -203,7 +235,7 @@ class AquariumApp:
         poses = self.sim.draw_poses()
         self._drawn_poses = poses
         self.scene.render(self.target, camera, poses if len(poses) else None,
-                          self.sim.lengths if len(poses) else None)
+                          self.sim.lengths if len(poses) else None, visible=visible)
         self._draw_markers()
 
     def _update_looks(self) -> None:

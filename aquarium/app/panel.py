@@ -4,7 +4,8 @@ The panel never touches GL or the window: what it can change directly is plain s
 clock's time scale and pause, the toggles in :class:`~aquarium.app.ui_state.UiState`); anything
 that needs the window (a screenshot, recording, a new fish count, the camera) comes back as a
 command for the frame loop to carry out. It is docked at the left edge, so it never covers the
-tank's centre, and it can be collapsed to its title bar.
+tank's centre, and it can be collapsed to its title bar. Its background is opaque
+(:func:`opaque_panel_style`), so the frame loop need not draw the 3D view under it.
 """
 
 from __future__ import annotations
@@ -58,6 +59,13 @@ class FrameStats:
                 name, value))
 
 
+def opaque_panel_style() -> None:
+    """Make the current ImGui style's window background opaque (the dark style's is 94 %)."""
+    style = imgui.get_style()
+    colour = style.color_(imgui.Col_.window_bg)
+    style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(colour.x, colour.y, colour.z, 1.0))
+
+
 def draw_panel(ui: UiState, sim: Simulation, stats: FrameStats, camera_mode: str,
                library_path: str, display_height: float) -> list[Command]:
     """Lay out the panel for this frame; returns the commands it was asked for."""
@@ -66,6 +74,8 @@ def draw_panel(ui: UiState, sim: Simulation, stats: FrameStats, camera_mode: str
     imgui.set_next_window_size((PANEL_WIDTH, display_height), imgui.Cond_.always)
     flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize
     expanded, _ = imgui.begin("Aquarium", None, flags)
+    (x, y), (width, height) = imgui.get_window_pos(), imgui.get_window_size()
+    ui.panel_rect = (x, y, x + width, y + height)
     if expanded:
         _header(stats)
         _simulation(ui, sim, commands)

@@ -24,7 +24,7 @@ class UiState:
     fog: bool = True
     glass: bool = True
     panel_in_screenshot: bool = False
-    show_panel: bool = True
+    panel_rect: tuple[float, float, float, float] | None = None  # x0, y0, x1, y1, window px
     message: str = ""  # the last refusal or notice, shown in the panel
     last_screenshot: str = ""
     last_recording: str = ""

@@ -9,6 +9,7 @@ GL 3.3 context) is one :class:`~aquarium.errors.AquariumError` line that points 
 
 from __future__ import annotations
 
+import ctypes
 import os
 
 # imgui-bundle carries GLFW 3.5.1 and points pyglfw at it when imported first; the same GLFW
@@ -73,6 +74,7 @@ class Window:
         glfw.make_context_current(self.handle)
         glfw.swap_interval(1 if vsync else 0)
         self.ctx = moderngl.create_context()
+        self._gl_flush = ctypes.CFUNCTYPE(None)(glfw.get_proc_address("glFlush"))
         if self.ctx.version_code < 100 * GL_VERSION[0] + 10 * GL_VERSION[1]:
             version = self.ctx.info.get("GL_VERSION", self.ctx.version_code)
             self.close()
@@ -131,6 +133,11 @@ class Window:
 
     def swap(self) -> None:
         glfw.swap_buffers(self.handle)
+
+    def flush(self) -> None:
+        """Hand the commands so far to the GL without waiting (``glFlush``; moderngl has
+        none): a software rasteriser then draws them on its threads while Python goes on."""
+        self._gl_flush()
 
     def close(self) -> None:
         if self.handle is not None:

@@ -23,14 +23,24 @@ class PresentPass:
         self.program["u_image"] = IMAGE_UNIT
         self._vao = ctx.vertex_array(self.program, [])
 
-    def draw(self, image: moderngl.Texture, framebuffer: moderngl.Framebuffer) -> None:
-        """Copy ``image`` into ``framebuffer`` (bound afterwards), pixel for pixel."""
+    def draw(
+        self,
+        image: moderngl.Texture,
+        framebuffer: moderngl.Framebuffer,
+        region: tuple[int, int, int, int] | None = None,
+    ) -> None:
+        """Copy ``image`` into ``framebuffer`` (bound afterwards, with no scissor box), pixel
+        for pixel; only inside ``region`` (x, y, width, height, GL pixels) when given."""
         ctx = self.ctx
+        framebuffer.scissor = region
         framebuffer.use()
         ctx.viewport = (0, 0, *image.size)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND | moderngl.CULL_FACE)
         image.use(IMAGE_UNIT)
         self._vao.render(moderngl.TRIANGLES, vertices=3)
+        if region is not None:
+            framebuffer.scissor = None
+            framebuffer.use()
 
     def release(self) -> None:
         self._vao.release()

@@ -121,9 +121,16 @@ class Scene:
         camera: Camera,
         poses: np.ndarray | None = None,
         lengths: np.ndarray | None = None,
+        visible: tuple[int, int, int, int] | None = None,
     ) -> None:
         """Clear ``target`` and draw the tank with fish ``poses`` (K, 9) radians of
-        ``lengths`` (K,) m (None: the model's length) seen by ``camera``."""
+        ``lengths`` (K,) m (None: the model's length) seen by ``camera``.
+
+        ``visible`` (x, y, width, height in GL pixels, origin bottom left) is the part of the
+        picture anyone will see (a window's opaque panel covers the rest): pixels outside it
+        may be left undrawn. The tank kept for the frames that follow is always whole, so a
+        later frame drawn without ``visible`` (a screenshot) is complete.
+        """
         framebuffer = target.framebuffer if isinstance(target, RenderTarget) else target
         self.frame_block.write(self.frame_values(camera))
         self.frame_block.bind_to_uniform_block(FRAME.binding)
@@ -144,24 +151,34 @@ class Scene:
             self.ctx.copy_framebuffer(framebuffer, self._background[2])
             framebuffer.use()
             self.ctx.viewport = (0, 0, *camera.size)
+            self._clip(framebuffer, visible)
             fish.draw_bodies()
         elif cacheable and key == self._last_key:
-            # The camera has held still since the last frame: draw the tank alone once more
-            # and keep it for the frames that follow.
+            # The camera has held still since the last frame: draw the tank alone once more,
+            # whole, and keep it for the frames that follow.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
             self.tank_pass.draw_opaque()
             self._store_background(framebuffer, key)
+            self._clip(framebuffer, visible)
             fish.draw_bodies()
         else:
             # A moving camera (or a target with IDs): the bodies first, so the tank's pixels
             # behind them fail the depth test before they are shaded.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
+            self._clip(framebuffer, visible)
             fish.draw_bodies()
             self.tank_pass.draw_opaque()
         fish.draw_fins()
+        self._clip(framebuffer, None)
         self._last_key = key
+
+    @staticmethod
+    def _clip(framebuffer: moderngl.Framebuffer, visible: tuple | None) -> None:
+        """Draw only inside ``visible`` (None: everywhere) from now on."""
+        framebuffer.scissor = visible
+        framebuffer.use()  # moderngl applies a framebuffer's scissor box when it is bound
 
     def _clear(self, target: RenderTarget | moderngl.Framebuffer) -> None:
         if isinstance(target, RenderTarget):
