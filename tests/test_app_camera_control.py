@@ -100,3 +100,22 @@ def test_wheel_brings_the_perspective_camera_closer():
     distance = control.distance
     control.zoom_by(2, 0, 0, SIZE)
     assert control.distance == pytest.approx(distance / 1.12**2)
+
+
+def test_a_panel_inset_centres_the_perspective_view_beside_it():
+    # With the left 200 pixels covered, the window shows the picture of a camera fitted to the
+    # 440-pixel-wide rest, 200 pixels to the right: every point projects 200 pixels right of
+    # where that narrower camera puts it, and the ray through a pixel is the same ray.
+    inset = 200
+    control = CameraControl(inset_left=inset)
+    camera = control.camera(SIZE)
+    narrow = OrbitCamera.fit_tank((SIZE[0] - inset, SIZE[1]), control.tank)
+    points = np.array([[0.45, 0.0, 0.225], [-0.45, 0.45, -0.225], [0.1, 0.2, 0.0]])
+    np.testing.assert_allclose(camera.project(points),
+                               narrow.project(points) + [inset, 0.0], atol=1e-6)
+    for origin_a, origin_b in zip(camera.ray((300.0, 100.0)), narrow.ray((100.0, 100.0)),
+                                  strict=True):
+        np.testing.assert_allclose(origin_a, origin_b, atol=1e-9)
+    # The orthographic views ignore the inset: their mapping stays aquarium render's.
+    control.set_mode("top")
+    assert control.camera(SIZE).ortho == OrthoView.fit_tank("top", SIZE, control.tank)

@@ -36,7 +36,13 @@ from aquarium.app.camera_control import CameraControl
 from aquarium.app.controls import Controls
 from aquarium.app.imgui_input import ImGuiInput
 from aquarium.app.imgui_renderer import ImGuiRenderer
-from aquarium.app.panel import Command, FrameStats, draw_panel, opaque_panel_style
+from aquarium.app.panel import (
+    PANEL_WIDTH,
+    Command,
+    FrameStats,
+    draw_panel,
+    opaque_panel_style,
+)
 from aquarium.app.picking import Picker
 from aquarium.app.placement import PlacementPlane
 from aquarium.app.simulation import Simulation
@@ -153,6 +159,7 @@ class AquariumApp:
         self.imgui_input.feed(events)
         imgui.new_frame()
         io = imgui.get_io()
+        self.camera.inset_left = self._panel_inset(size)
         self.controls.handle(events, io.want_capture_mouse, io.want_capture_keyboard)
         if self.options.orbit_per_frame:
             self.camera.orbit(self.options.orbit_per_frame)
@@ -193,18 +200,25 @@ class AquariumApp:
         self._update_stats(wall_seconds, t1 - t0 + t4 - t3 + t6 - t5, t2 - t1, t3 - t2,
                            t5 - t4 + t7 - t6)
 
-    def _beside_panel(self, size: tuple[int, int]) -> tuple[int, int, int, int] | None:
-        """The 3D view's pixels right of the panel (GL x, y, width, height), when the panel
-        covers the window's whole left edge; None: the whole view is seen."""
-        rect = self.ui.panel_rect
+    def _panel_inset(self, size: tuple[int, int]) -> int:
+        """How many framebuffer pixels at the left the panel covers from top to bottom (0
+        when it is collapsed to its title bar). Before the first layout: its full width."""
         window = self.window.window_size
-        if rect is None or not window[0]:
-            return None
-        x0, y0, x1, y1 = rect
-        if x0 > 0 or y0 > 0 or y1 < window[1]:
-            return None  # collapsed to its title bar
-        left = int(x1 * size[0] / window[0])  # the pixels fully under the panel
-        if left >= size[0]:
+        if not window[0]:
+            return 0
+        if self.ui.panel_rect is None:
+            right = PANEL_WIDTH
+        else:
+            x0, y0, right, y1 = self.ui.panel_rect
+            if x0 > 0 or y0 > 0 or y1 < window[1]:
+                return 0
+        return min(int(right * size[0] / window[0]), size[0])  # pixels fully under it
+
+    def _beside_panel(self, size: tuple[int, int]) -> tuple[int, int, int, int] | None:
+        """The 3D view's pixels right of the panel (GL x, y, width, height); None: the whole
+        view is seen."""
+        left = self._panel_inset(size)
+        if left == 0 or left >= size[0]:
             return None
         return (left, 0, size[0] - left, size[1])
 

@@ -44,6 +44,11 @@ class CameraControl:
     Perspective: an orbit (``yaw``, ``pitch`` rad, ``distance`` m about ``target`` (3,) m) that
     starts as ``OrbitCamera.fit_tank``. Orthographic: ``zoom`` (1 = the tank fitted) and
     ``pan`` (2,) metres in the view plane (x, z) for top, (x, y) for front, per view.
+
+    ``inset_left`` is how many framebuffer pixels at the left an opaque panel covers: the
+    perspective view is fitted to, and centred in, the rest (a lens shift, so nothing else
+    about the view changes when the panel opens or closes). The top and front views keep the
+    exact ``OrthoView.fit_tank`` mapping of the whole framebuffer.
     """
 
     tank: Tank = DEFAULT_TANK
@@ -54,6 +59,7 @@ class CameraControl:
     target: np.ndarray = field(default_factory=lambda: np.zeros(3))
     zoom: dict = field(default_factory=lambda: {"top": 1.0, "front": 1.0})
     pan: dict = field(default_factory=lambda: {"top": np.zeros(2), "front": np.zeros(2)})
+    inset_left: int = 0
     _fitted_for: tuple[int, int] | None = None
     _drag: _Drag | None = None
 
@@ -66,7 +72,7 @@ class CameraControl:
     def reset(self, size: tuple[int, int]) -> None:
         """Back to the fitted view of the current mode (``R``)."""
         if self.mode == "perspective":
-            fitted = OrbitCamera.fit_tank(size, self.tank)
+            fitted = OrbitCamera.fit_tank(self._beside_inset(size), self.tank)
             self.yaw, self.pitch, self.distance = fitted.yaw, fitted.pitch, fitted.distance
             self.target = np.asarray(fitted.target, dtype=np.float64)
             self._fitted_for = tuple(size)
@@ -84,8 +90,16 @@ class CameraControl:
             if self._fitted_for is None:
                 self.reset(size)
             return OrbitCamera(size=size, target=tuple(self.target), yaw=self.yaw,
-                               pitch=self.pitch, distance=self.distance)
+                               pitch=self.pitch, distance=self.distance,
+                               lens_shift=self._inset(size) / size[0])
         return OrthoCamera(ortho=self.ortho_view(size), tank=self.tank)
+
+    def _inset(self, size: tuple[int, int]) -> int:
+        """The panel's inset, leaving at least half the width to the view."""
+        return int(np.clip(self.inset_left, 0, size[0] // 2))
+
+    def _beside_inset(self, size: tuple[int, int]) -> tuple[int, int]:
+        return (int(size[0]) - self._inset(size), int(size[1]))
 
     def ortho_view(self, size: tuple[int, int]) -> OrthoView:
         """The top or front view of the current mode for ``size``, zoomed and panned."""

@@ -118,7 +118,10 @@ class OrbitCamera(Camera):
 
     ``yaw`` (rad) 0 puts the camera in front of the tank (on +z) looking along -z; positive
     yaw moves it round towards +x. ``pitch`` (rad) raises it above the target. ``distance`` m.
-    ``fov_y`` is the vertical field of view (rad).
+    ``fov_y`` is the vertical field of view (rad). ``lens_shift`` moves the picture right by
+    that fraction of half its width (normalised device x), as a shifted lens does: the image of
+    a camera ``p`` pixels narrower, drawn ``p`` pixels from the left edge, is this camera's with
+    ``lens_shift = p / width`` (a window's panel covers the left ``p`` pixels).
     """
 
     size: tuple[int, int]
@@ -129,6 +132,7 @@ class OrbitCamera(Camera):
     fov_y: float = math.radians(40.0)
     near: float = 0.02
     far: float = 20.0
+    lens_shift: float = 0.0
 
     @property
     def position(self) -> np.ndarray:
@@ -152,7 +156,9 @@ class OrbitCamera(Camera):
     @property
     def projection(self) -> np.ndarray:
         w, h = self.size
-        return perspective(self.fov_y, w / h, self.near, self.far)
+        m = perspective(self.fov_y, w / h, self.near, self.far)
+        m[0, 2] = -self.lens_shift  # ndc x += lens_shift: clip x gains lens_shift * clip w
+        return m
 
     @property
     def ray_uniform(self) -> np.ndarray:
