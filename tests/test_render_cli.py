@@ -191,11 +191,15 @@ def test_each_scene_is_the_same_for_a_seed_and_minimal_is_the_bare_tank(tmp_path
     assert data["full"] == data["full2"] == data["default"]
     assert data["minimal"] == data["minimal2"]
     assert data["full"] != data["minimal"]
-    # The minimal scene is the bare tank: its corners show the dark background, the full
-    # scene's the room.
+    # The minimal scene is the bare tank: its corner shows the background colour (rgb, 8-bit
+    # rounding), the full scene's the room.
+    from aquarium.render.scene import Lighting
+
+    background = np.asarray(Lighting().background)[::-1] * 255  # OpenCV reads BGR
     minimal = cv2.imread(str(files["minimal"])).astype(int)
     full = cv2.imread(str(files["full"])).astype(int)
-    assert minimal[0, 0].max() < 20 and full[0, 0].max() > 40
+    np.testing.assert_allclose(minimal[0, 0], background, atol=1.0)
+    assert np.abs(full[0, 0] - background).max() > 10
 
 
 def test_motion_options_conflict_in_one_line(tmp_path):

@@ -130,7 +130,7 @@ def test_leaves_stay_in_their_boxes_while_they_sway_and_fish_push_them(full_scen
                 without = draw(full_scene, camera, NOTHING, poses, time)
                 leaves = draw(full_scene, camera, ONLY_PLANTS, poses, time)
                 changed = np.any(leaves != without, axis=-1)
-                assert changed.sum() > 50
+                assert changed.sum() > 50  # the leaves are in the picture at all
                 assert not np.any(changed & ~_box_mask(camera, boxes, changed.shape))
 
 
