@@ -52,3 +52,20 @@ def scene(gl_context):
     scene = Scene(gl_context)
     yield scene
     scene.release()
+
+
+@pytest.fixture
+def ui(ctx):
+    """A fresh ImGui context (no ini file, 60 Hz frames) and our renderer for it, no window."""
+    from imgui_bundle import imgui
+
+    from aquarium.app.imgui_renderer import ImGuiRenderer
+
+    context = imgui.create_context()
+    io = imgui.get_io()
+    io.set_ini_filename("")
+    io.delta_time = 1 / 60
+    renderer = ImGuiRenderer(ctx)
+    yield renderer
+    renderer.release()
+    imgui.destroy_context(context)

@@ -34,18 +34,6 @@ def u32(rgba):
 
 
 @pytest.fixture
-def ui(ctx):
-    context = imgui.create_context()
-    io = imgui.get_io()
-    io.set_ini_filename("")
-    io.delta_time = 1 / 60
-    renderer = ImGuiRenderer(ctx)
-    yield renderer
-    renderer.release()
-    imgui.destroy_context(context)
-
-
-@pytest.fixture
 def target(ctx):
     target = RenderTarget(ctx, SIZE, ids=True)
     yield target

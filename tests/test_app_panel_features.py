@@ -7,29 +7,16 @@ from imgui_bundle import imgui
 # isort: on
 
 from aquarium.app import panel
-from aquarium.app.imgui_renderer import ImGuiRenderer
 from aquarium.app.ui_state import UiState
 from aquarium.render.features import SceneFeatures
 
 SIZE = (400, 600)
 
 
-@pytest.fixture
-def ui_context(ctx):
-    context = imgui.create_context()
-    io = imgui.get_io()
-    io.set_ini_filename("")
-    io.delta_time = 1 / 60
-    io.display_size = SIZE
-    renderer = ImGuiRenderer(ctx)  # owns the font atlas's texture protocol
-    yield renderer
-    renderer.release()
-    imgui.destroy_context(context)
-
-
 def view_frame(renderer, state: UiState) -> list:
     """One frame of the panel's View section; returns its commands."""
     commands: list = []
+    imgui.get_io().display_size = SIZE
     imgui.new_frame()
     imgui.set_next_window_pos((0, 0))
     imgui.set_next_window_size(SIZE)
@@ -43,7 +30,7 @@ def view_frame(renderer, state: UiState) -> list:
 
 @pytest.mark.parametrize(("label", "flag"), [(label, flag)
                                              for flag, label in panel.FEATURE_TOGGLES])
-def test_a_click_on_a_scene_toggle_flips_its_feature(ui_context, monkeypatch, label, flag):
+def test_a_click_on_a_scene_toggle_flips_its_feature(ui, monkeypatch, label, flag):
     rects: dict = {}
     checkbox = imgui.checkbox
 
@@ -55,15 +42,15 @@ def test_a_click_on_a_scene_toggle_flips_its_feature(ui_context, monkeypatch, la
     monkeypatch.setattr(imgui, "checkbox", recording)
     state = UiState(features=SceneFeatures.full())
     io = imgui.get_io()
-    assert view_frame(ui_context, state) == []
+    assert view_frame(ui, state) == []
     lo, hi = rects[label]
     centre = ((lo.x + hi.x) / 2, (lo.y + hi.y) / 2)
     io.add_mouse_pos_event(*centre)
-    view_frame(ui_context, state)
+    view_frame(ui, state)
     io.add_mouse_button_event(0, True)
-    view_frame(ui_context, state)
+    view_frame(ui, state)
     io.add_mouse_button_event(0, False)
-    commands = view_frame(ui_context, state)
+    commands = view_frame(ui, state)
     assert [c.name for c in commands] == ["scene_features"]
     expected = {f: True for f in ("scenery", "plants", "room")} | {flag: False}
     assert {f: getattr(state.features, f) for f in expected} == expected
