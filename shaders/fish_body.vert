@@ -7,6 +7,7 @@
 // tangents. Exact surface evaluation.
 #include "frame_block.glsl"
 #include "lighting.glsl"
+#include "caustics.glsl"
 #include "fish_vertex.glsl"
 
 in int in_ring;          // the first of the four rings

@@ -3,6 +3,7 @@
 // rows of its fish's ring frames (two rings; aquarium.body.fins, aquarium.render.fish_geometry).
 #include "frame_block.glsl"
 #include "lighting.glsl"
+#include "caustics.glsl"
 #include "fish_vertex.glsl"
 
 in ivec3 in_index0;

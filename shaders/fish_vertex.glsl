@@ -8,7 +8,9 @@
 //   - VERTEX_LIT (fish a few dozen pixels long): the lighting is per vertex as well, folded
 //     into "pattern colour * v_multiply + v_add";
 //   - FINS: thin plates, lit per vertex from the side in view; the pixel gets v_colour.
-// Needs frame_block.glsl and lighting.glsl included first.
+// Needs frame_block.glsl, lighting.glsl and caustics.glsl included first. Caustics are
+// sampled per vertex (a fish moves through them; the pattern's cells are larger than a
+// fish's triangles at the levels that light per pixel).
 
 // RGBA32F (a unused), texel (3 ring + row, fish): the fish's ring frames in the world,
 // metres; rows are the ring's centre, scaled left and scaled up half-axes.
@@ -49,6 +51,7 @@ void emit_vertex(vec3 position, vec3 tangent_u, vec3 tangent_v, vec2 uv) {
     vec3 to_camera = camera.w > 0.5 ? camera.xyz - position : -camera.xyz;
     vec4 water = water_view(position);
     float transmitted = water.a * depth_light(position);
+    float caustic = caustic_light_vertex(position);
 #if defined(FINS)
     // Fins are thin: light comes through them, so both faces are lit by |n.l|; the face in
     // view decides which way the ambient term looks. Rays darken towards the fin's edge a
@@ -56,9 +59,10 @@ void emit_vertex(vec3 position, vec3 tangent_u, vec3 tangent_v, vec2 uv) {
     vec3 unit_n = normalize(n);
     unit_n = dot(unit_n, to_camera) >= 0.0 ? unit_n : -unit_n;
     float through = abs(dot(unit_n, light_direction.xyz));
-    vec3 ambient = mix(ambient_bottom.rgb, ambient_top.rgb, 0.5 + 0.5 * unit_n.y);
+    vec3 ambient = ambient_light(unit_n);
     vec3 albedo = in_fin_colour.rgb * in_tint * (1.0 - 0.15 * uv.y);
-    v_colour = water.rgb + transmitted * albedo * (ambient + 0.8 * through * light_colour.rgb);
+    v_colour = water.rgb
+        + transmitted * albedo * (ambient + 0.8 * through * caustic * light_colour.rgb);
     v_opacity = in_fin_colour.a;
 #else
     // Mirroring swaps the flanks: v -> 1/2 - v keeps the back (1/4) and the belly (3/4); it is
@@ -69,13 +73,16 @@ void emit_vertex(vec3 position, vec3 tangent_u, vec3 tangent_v, vec2 uv) {
     vec3 v = normalize(to_camera);
     vec3 multiply;
     vec3 add;
-    light_terms(unit_n, v, in_material.z, in_material.w, multiply, add);
+    light_terms_caustic(unit_n, v, in_material.z, in_material.w, caustic, multiply, add);
     v_multiply = transmitted * multiply * in_tint;
     v_add = water.rgb + transmitted * (add + rim_light(unit_n, v));
 #else
     v_normal = n;
     v_to_camera = to_camera;
-    v_water = vec4(water.rgb, transmitted);
+    // Lit per pixel, the caustic scales the light by the direct light's share at the vertex
+    // (exact there for the diffuse part: ambient + c * direct = (ambient + direct) * that).
+    float focused = 1.0 + (caustic - 1.0) * direct_share(normalize(n));
+    v_water = vec4(water.rgb, transmitted * focused);
     v_tint = in_tint;
     v_highlight = in_material.zw;
 #endif

@@ -67,17 +67,36 @@ float depth_light(vec3 p) {
     return 1.0 - depth_darkening * depth;
 }
 
+// Hemisphere ambient for unit normal n: the lit surface above, the sand below.
+vec3 ambient_light(vec3 n) {
+    return mix(ambient_bottom.rgb, ambient_top.rgb, 0.5 + 0.5 * n.y);
+}
+
 // Diffuse + hemisphere ambient + a Blinn-Phong highlight for unit normal n and unit vector v
 // towards the camera, before the light's dimming with depth, split into what multiplies the
 // albedo and what adds to it: colour = albedo * multiply + add.
-void light_terms(vec3 n, vec3 v, float specular, float shininess, out vec3 multiply, out vec3 add) {
+// ``caustic`` scales the direct light (diffuse and highlight; caustics.glsl), 1 for none.
+void light_terms_caustic(vec3 n, vec3 v, float specular, float shininess, float caustic,
+                         out vec3 multiply, out vec3 add) {
     vec3 l = light_direction.xyz;
     float diffuse = max(dot(n, l), 0.0);
-    vec3 ambient = mix(ambient_bottom.rgb, ambient_top.rgb, 0.5 + 0.5 * n.y);
+    vec3 ambient = ambient_light(n);
     vec3 h = normalize(l + v);
     float highlight = pow(max(dot(n, h), 0.0), shininess) * step(0.0, dot(n, l));
-    multiply = ambient + diffuse * light_colour.rgb;
-    add = specular * highlight * light_colour.rgb;
+    multiply = ambient + caustic * diffuse * light_colour.rgb;
+    add = caustic * specular * highlight * light_colour.rgb;
+}
+
+void light_terms(vec3 n, vec3 v, float specular, float shininess, out vec3 multiply, out vec3 add) {
+    light_terms_caustic(n, v, specular, shininess, 1.0, multiply, add);
+}
+
+// The share of the diffuse light at unit normal n that comes straight from the light (what
+// caustics modulate), as a fraction of luminance: 0 facing away, below 1 for the ambient.
+float direct_share(vec3 n) {
+    const vec3 luminance = vec3(0.2126, 0.7152, 0.0722);
+    float direct = max(dot(n, light_direction.xyz), 0.0) * dot(light_colour.rgb, luminance);
+    return direct / (direct + dot(ambient_light(n), luminance));
 }
 
 vec3 shade_towards(vec3 n, vec3 v, vec3 albedo, float specular, float shininess) {

@@ -1,6 +1,10 @@
 #version 330 core
 // Floor (gravel texture) and walls; lighting and water come interpolated from the vertices.
+// With CAUSTICS the floor's direct light is focused into moving caustics per pixel.
 #include "frame_block.glsl"
+#if defined(CAUSTICS)
+#include "caustics.glsl"
+#endif
 
 #define SURFACE_FLOOR 0
 
@@ -11,12 +15,19 @@ uniform float u_gravel_tile;  // metres of floor one texture repeat covers
 in vec3 v_world;
 in vec3 v_lit;
 in vec4 v_water;
+#if defined(CAUSTICS)
+in vec3 v_direct;
+#endif
 
 layout(location = 0) out vec4 out_colour;
 layout(location = 1) out int out_id;
 
 void main() {
+#if defined(CAUSTICS)
+    vec3 colour = v_lit + caustic_light(v_world) * v_direct;
+#else
     vec3 colour = v_lit;
+#endif
     if (u_surface == SURFACE_FLOOR) {
         colour *= texture(u_gravel, v_world.xz / u_gravel_tile).rgb;
     }

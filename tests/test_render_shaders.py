@@ -74,14 +74,17 @@ def test_missing_attribute_is_reported(ctx):
 
 def test_frame_block_layout_is_std140_and_matches_gl(ctx):
     dtype = FRAME.dtype
-    # std140 by hand: a mat4 (64 bytes), eight vec4s, a vec2 at 192 and a float at 200, the
-    # block rounded up to 16 bytes.
+    # std140 by hand: a mat4 (64 bytes), eight vec4s, a vec2 at 192, floats at 200 and 204,
+    # two vec4s at 208 and 224, the block rounded up to 16 bytes.
     assert dtype.fields["view_projection"][1] == 0
     assert dtype.fields["camera"][1] == 64
     assert dtype.fields["tank_upper"][1] == 64 + 16 * 7
     assert dtype.fields["viewport"][1] == 192
     assert dtype.fields["depth_darkening"][1] == 200
-    assert dtype.itemsize == 208
+    assert dtype.fields["time_s"][1] == 204
+    assert dtype.fields["caustic_a"][1] == 208
+    assert dtype.fields["caustic_b"][1] == 224
+    assert dtype.itemsize == 240
     program = create_program(ctx, "tank.vert", "tank.frag")
     assert program["Frame"].size == dtype.itemsize
 
@@ -89,7 +92,7 @@ def test_frame_block_layout_is_std140_and_matches_gl(ctx):
 def test_pack_transposes_matrices_to_column_major():
     matrix = np.arange(16, dtype=np.float64).reshape(4, 4)
     values = {field: np.zeros(4) for _, field in FRAME.fields}
-    values.update(view_projection=matrix, viewport=np.zeros(2), depth_darkening=0.0)
+    values.update(view_projection=matrix, viewport=np.zeros(2), depth_darkening=0.0, time_s=0.0)
     packed = np.frombuffer(FRAME.pack(**values), dtype=np.float32)
     # GLSL reads column 0 first: matrix[0, 0], matrix[1, 0], ...
     assert np.array_equal(packed[:4], matrix[:, 0])

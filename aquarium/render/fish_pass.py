@@ -35,6 +35,7 @@ from aquarium.render.lod import (
 )
 from aquarium.render.shaders import create_program
 from aquarium.render.uniforms import FRAME
+from aquarium.render.water.caustics import CausticsTexture
 
 FRAMES_UNIT, PATTERNS_UNIT = 1, 3
 # Per-instance rows: the fish index (its int32 bits) and its looks, attributes.INSTANCE order.
@@ -118,6 +119,7 @@ class FishPass:
         )
         for program in (self.body_program, self.body_lit_program, self.fin_program):
             FRAME.bind(program)
+            CausticsTexture.bind(program)
             program["u_frames"] = FRAMES_UNIT
         for program in (self.body_program, self.body_lit_program):
             program["u_patterns"] = PATTERNS_UNIT

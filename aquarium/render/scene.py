@@ -22,6 +22,7 @@ from aquarium.render.fish_pass import FishPass
 from aquarium.render.marker_pass import MarkerPass
 from aquarium.render.tank_pass import TankPass
 from aquarium.render.uniforms import FRAME
+from aquarium.render.water.caustics import FLOOR_STRENGTH, CausticsTexture, caustic_uniforms
 from aquarium.tank import DEFAULT_TANK, Tank
 
 
@@ -73,6 +74,8 @@ class Scene:
         self.tank_pass = TankPass(ctx, tank, seed=seed)
         self.fish = FishPass(ctx, model if model is not None else FishModel())
         self.markers = MarkerPass(ctx)
+        self.caustics = CausticsTexture(ctx)
+        self.time_s = 0.0  # the clock of the last frame drawn
         # The tank is static: for an unmoved camera its shaded pixels and depth are copied
         # from the last frame's, which on a software rasteriser saves most of a frame (fill).
         self._background: tuple[bytes, tuple, moderngl.Framebuffer] | None = None
@@ -97,11 +100,14 @@ class Scene:
             self.fish.set_appearance(appearance)
         return appearance
 
-    def frame_values(self, camera: Camera) -> bytes:
-        """The packed frame block for ``camera``."""
+    def frame_values(self, camera: Camera, time_s: float = 0.0) -> bytes:
+        """The packed frame block for ``camera`` at ``time_s`` (s)."""
         lit = self.lighting
         direction = np.asarray(lit.light_direction, dtype=np.float64)
+        strength = FLOOR_STRENGTH if self.features.caustics else 0.0
         return FRAME.pack(
+            time_s=time_s,
+            **caustic_uniforms(self.caustics.layers, strength),
             view_projection=camera.view_projection,
             camera=camera.ray_uniform,
             light_direction=np.append(direction / np.linalg.norm(direction), 0.0),
@@ -121,12 +127,18 @@ class Scene:
         camera: Camera,
         poses: np.ndarray | None = None,
         lengths: np.ndarray | None = None,
+        time_s: float = 0.0,
     ) -> None:
         """Clear ``target`` and draw the tank with fish ``poses`` (K, 9) radians of
-        ``lengths`` (K,) m (None: the model's length) seen by ``camera``."""
+        ``lengths`` (K,) m (None: the model's length) seen by ``camera`` at ``time_s``, the
+        clock the water moves by (caustics, shafts, bubbles); one time, one picture."""
         framebuffer = target.framebuffer if isinstance(target, RenderTarget) else target
-        self.frame_block.write(self.frame_values(camera))
+        self.time_s = float(time_s)
+        self.frame_block.write(self.frame_values(camera, self.time_s))
         self.frame_block.bind_to_uniform_block(FRAME.binding)
+        features = self.features
+        if features.caustics:
+            self.caustics.use()
         # A blit would also write the integer ID attachment, which GL forbids from a colour
         # source, so targets with IDs always draw the tank.
         # (A window's default framebuffer lists no attachments; it has one colour buffer.)
@@ -150,7 +162,7 @@ class Scene:
             # and keep it for the frames that follow.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
-            self.tank_pass.draw_opaque()
+            self.tank_pass.draw_opaque(caustics=features.caustics)
             self._store_background(framebuffer, key)
             fish.draw_bodies()
         else:
@@ -159,7 +171,7 @@ class Scene:
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
             fish.draw_bodies()
-            self.tank_pass.draw_opaque()
+            self.tank_pass.draw_opaque(caustics=features.caustics)
         fish.draw_fins()
         self._last_key = key
 
@@ -171,8 +183,11 @@ class Scene:
             target.clear(*self.lighting.background, 1.0, depth=1.0)
 
     def _key(self, framebuffer: moderngl.Framebuffer, camera: Camera) -> tuple[bytes, tuple]:
-        return camera.view_projection.tobytes() + camera.ray_uniform.tobytes(), (
-            framebuffer.size, framebuffer.samples)
+        # Caustics move over the floor: with them the tank is one picture per clock time.
+        view = camera.view_projection.tobytes() + camera.ray_uniform.tobytes()
+        if self.features.caustics:
+            view += np.float64(self.time_s).tobytes()
+        return view, (framebuffer.size, framebuffer.samples)
 
     def _background_matches(self, key: tuple[bytes, tuple]) -> bool:
         return self._background is not None and self._background[:2] == key
@@ -211,4 +226,5 @@ class Scene:
         self.tank_pass.release()
         self.fish.release()
         self.markers.release()
+        self.caustics.release()
         self.frame_block.release()

@@ -15,6 +15,7 @@ from aquarium.render import attributes as attr
 from aquarium.render.shaders import create_program
 from aquarium.render.textures import gravel_texture
 from aquarium.render.uniforms import FRAME
+from aquarium.render.water.caustics import CausticsTexture
 from aquarium.tank import Tank
 
 SURFACE_FLOOR, SURFACE_WALL = 0, 1
@@ -83,7 +84,7 @@ def box_edges(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
 class TankPass:
     """GPU resources and draw calls for the tank.
 
-    ``draw_opaque`` draws floor, walls and glass edges.
+    ``draw_opaque`` draws floor (with or without caustics), walls and glass edges.
     """
 
     def __init__(self, ctx: moderngl.Context, tank: Tank, seed: int = 0):
@@ -93,8 +94,15 @@ class TankPass:
             ctx, "tank.vert", "tank.frag", attributes=(attr.POSITION, attr.NORMAL)
         )
         self.lines = create_program(ctx, "line.vert", "line.frag", attributes=(attr.POSITION,))
-        FRAME.bind(self.program)
-        FRAME.bind(self.lines)
+        # The floor with caustics is a program of its own, so the bare tank pays nothing for
+        # them (on llvmpipe a branch around a texture fetch does not skip it: GL-NOTES).
+        self.caustic_program = create_program(
+            ctx, "tank.vert", "tank.frag", defines={"CAUSTICS": 1},
+            attributes=(attr.POSITION, attr.NORMAL),
+        )
+        CausticsTexture.bind(self.caustic_program)
+        for program in (self.program, self.caustic_program, self.lines):
+            FRAME.bind(program)
 
         surfaces = tank_surfaces(tank)
         self._buffers = []
@@ -105,6 +113,10 @@ class TankPass:
             self._vaos[kind] = ctx.vertex_array(
                 self.program, [(buffer, "3f 3f", attr.POSITION, attr.NORMAL)]
             )
+            if kind == SURFACE_FLOOR:
+                self._caustic_floor = ctx.vertex_array(
+                    self.caustic_program, [(buffer, "3f 3f", attr.POSITION, attr.NORMAL)]
+                )
         edges = box_edges(tank.lower, tank.upper)
         self._edge_buffer = ctx.buffer(edges.tobytes())
         self._edges = ctx.vertex_array(self.lines, [(self._edge_buffer, "3f", attr.POSITION)])
@@ -117,16 +129,22 @@ class TankPass:
         # redrawn every frame) trilinear filtering costs ~14 % of the empty tank's frame on
         # llvmpipe, and on gravel the seams between levels do not show.
         self.gravel.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
-        self.program["u_gravel"] = 0
-        self.program["u_gravel_tile"] = GRAVEL_TILE_M
+        for program in (self.program, self.caustic_program):
+            program["u_gravel"] = 0
+            program["u_gravel_tile"] = GRAVEL_TILE_M
+        self.caustic_program["u_surface"] = SURFACE_FLOOR
         self.show_glass = True  # draw the glass edges
 
-    def draw_opaque(self) -> None:
-        """Floor, walls (culled where they face away) and the glass edges (``show_glass``)."""
+    def draw_opaque(self, caustics: bool = False) -> None:
+        """Floor (with ``caustics``: the caustic texture must be in use), walls (culled where
+        they face away) and the glass edges (``show_glass``)."""
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.gravel.use(0)
-        self.program["u_surface"] = SURFACE_FLOOR
-        self._vaos[SURFACE_FLOOR].render(moderngl.TRIANGLES)
+        if caustics:
+            self._caustic_floor.render(moderngl.TRIANGLES)
+        else:
+            self.program["u_surface"] = SURFACE_FLOOR
+            self._vaos[SURFACE_FLOOR].render(moderngl.TRIANGLES)
         self.program["u_surface"] = SURFACE_WALL
         self._vaos[SURFACE_WALL].render(moderngl.TRIANGLES)
         if self.show_glass:
@@ -136,6 +154,7 @@ class TankPass:
             self._edges.render(moderngl.LINES)
 
     def release(self) -> None:
-        for obj in (*self._vaos.values(), self._edges, *self._buffers, self._edge_buffer,
-                    self.gravel, self.program, self.lines):
+        for obj in (*self._vaos.values(), self._caustic_floor, self._edges, *self._buffers,
+                    self._edge_buffer, self.gravel, self.program, self.caustic_program,
+                    self.lines):
             obj.release()

@@ -1,7 +1,8 @@
 """Uniform blocks declared once in Python; the numpy dtype and the std140 GLSL both derive
 from that one declaration, so byte offsets are never counted by hand.
 
-The ``Frame`` block carries what every pass needs each frame: camera, light, water and tank.
+The ``Frame`` block carries what every pass needs each frame: camera, light, water, tank and
+the clock.
 """
 
 from __future__ import annotations
@@ -90,6 +91,10 @@ FRAME = UniformBlock(
         ("vec4", "tank_upper"),
         ("vec2", "viewport"),
         ("float", "depth_darkening"),  # how much darker the water is at the floor (0..1)
+        ("float", "time_s"),  # the scene's clock (s): caustics, shafts, bubbles move with it
+        # caustics.glsl: xyz per layer 1 / tile and drift / tile; a.w strength, b.w gain
+        ("vec4", "caustic_a"),
+        ("vec4", "caustic_b"),
     ),
 )
 
