@@ -8,6 +8,11 @@
 #if defined(FINS)
 in vec3 v_colour;
 flat in float v_opacity;
+#if defined(FIN_DETAIL)
+in vec2 v_fin_uv;
+// Rays per unit of the fin's base parameter: a carp's fins carry some 10-18.
+const float FIN_RAYS = 12.0;
+#endif
 #else
 uniform sampler2DArray u_patterns;
 in vec3 v_pattern;
@@ -28,7 +33,16 @@ layout(location = 0) out vec4 out_colour;
 layout(location = 1) out int out_id;
 
 void main() {
-#if defined(FINS)
+#if defined(FINS) && defined(FIN_DETAIL)
+    // Rays run from the base to the outer edge (constant u); between them the membrane is
+    // thinner, so clearer. The membrane thins out towards its free edge and its ends, so the
+    // fin fades there instead of ending in a hard outline.
+    float ray = pow(abs(cos(3.14159265 * FIN_RAYS * v_fin_uv.x)), 4.0);
+    float edge = (1.0 - smoothstep(0.62, 1.0, v_fin_uv.y))
+        * smoothstep(0.0, 0.05, v_fin_uv.x) * smoothstep(0.0, 0.05, 1.0 - v_fin_uv.x);
+    float membrane = 0.8 + 0.4 * ray;
+    out_colour = vec4(v_colour * (0.85 + 0.3 * ray), min(v_opacity * edge * membrane, 1.0));
+#elif defined(FINS)
     out_colour = vec4(v_colour, v_opacity);
 #elif defined(VERTEX_LIT)
     out_colour = vec4(texture(u_patterns, v_pattern).rgb * v_multiply + v_add, 1.0);

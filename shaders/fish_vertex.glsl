@@ -7,7 +7,8 @@
 //     the lighting and highlight are per pixel;
 //   - VERTEX_LIT (fish a few dozen pixels long): the lighting is per vertex as well, folded
 //     into "pattern colour * v_multiply + v_add";
-//   - FINS: thin plates, lit per vertex from the side in view; the pixel gets v_colour.
+//   - FINS: thin plates, lit per vertex from the side in view; the pixel gets v_colour
+//     (FIN_DETAIL: and the fin's uv, for rays and soft edges).
 // Needs frame_block.glsl, lighting.glsl and caustics.glsl included first. Caustics are
 // sampled per vertex (a fish moves through them; the pattern's cells are larger than a
 // fish's triangles at the levels that light per pixel).
@@ -24,6 +25,9 @@ in vec3 in_tint;           // multiplier on the pattern colours
 #if defined(FINS)
 out vec3 v_colour;         // the fin's colour as seen, water included
 flat out float v_opacity;
+#if defined(FIN_DETAIL)
+out vec2 v_fin_uv;         // along the fin's base 0..1, base (0) -> outer edge (1)
+#endif
 #else
 out vec3 v_pattern;        // pattern texture coordinates: along, around (mirroring applied), layer
 #if defined(VERTEX_LIT)
@@ -64,6 +68,9 @@ void emit_vertex(vec3 position, vec3 tangent_u, vec3 tangent_v, vec2 uv) {
     v_colour = water.rgb
         + transmitted * albedo * (ambient + 0.8 * through * caustic * light_colour.rgb);
     v_opacity = in_fin_colour.a;
+#if defined(FIN_DETAIL)
+    v_fin_uv = uv;
+#endif
 #else
     // Mirroring swaps the flanks: v -> 1/2 - v keeps the back (1/4) and the belly (3/4); it is
     // linear in v, so interpolating it is the same as mirroring per pixel.

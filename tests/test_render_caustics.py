@@ -92,7 +92,7 @@ def predicted_floor(scene: Scene, camera: OrthoCamera, plain: np.ndarray, time_s
     lit, tank = scene.lighting, scene.tank
     light = np.asarray(lit.light_direction) / np.linalg.norm(lit.light_direction)
     points = floor_points(camera)
-    c = caustic_light(scene.caustics.layers, points, light, tank.upper[1], time_s,
+    c = caustic_light(scene.water.caustics.layers, points, light, tank.upper[1], time_s,
                       FLOOR_STRENGTH)
     ambient = np.asarray(lit.ambient_top)  # the floor faces up
     direct = light[1] * np.asarray(lit.light_colour)

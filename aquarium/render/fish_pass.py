@@ -44,6 +44,8 @@ INSTANCE_WIDTH = 12  # float32 columns of an instance row
 # A bent fish stays inside the sphere around G that holds the straight fish, since bending
 # only folds the body towards G; the margin covers the fins' flapping.
 BOUND_MARGIN = 1.15
+# The wet sheen of fish up close: specular * gain + floor (at most 1), shininess * tightening.
+SHEEN_GAIN, SHEEN_FLOOR, SHEEN_TIGHTENING = 1.5, 0.25, 1.8
 
 
 def instance_format(program: moderngl.Program) -> tuple[str, list[str]]:
@@ -73,9 +75,13 @@ class _Level:
     fin_instances: moderngl.Buffer | None = None
     body_vao: moderngl.VertexArray | None = None
     fins_vao: moderngl.VertexArray | None = None
+    detail_fins_vao: moderngl.VertexArray | None = None  # rayed fins with soft edges
+
+    def vertex_arrays(self) -> tuple:
+        return (self.body_vao, self.fins_vao, self.detail_fins_vao)
 
     def resources(self) -> tuple:
-        return (self.body_vao, self.fins_vao, self.body_instances, self.fin_instances,
+        return (*self.vertex_arrays(), self.body_instances, self.fin_instances,
                 self.body_vertices, self.body, self.fin_vertices, self.fins)
 
 
@@ -112,12 +118,20 @@ class FishPass:
             ctx, "fish_body.vert", "fish.frag", defines={"VERTEX_LIT": 1},
             attributes=body_attributes,
         )
+        fin_attributes = (*attr.FIN_VERTEX, attr.FISH_INSTANCE, attr.FISH_FIN_COLOUR,
+                          attr.FISH_TINT)
         self.fin_program = create_program(
-            ctx, "fish_fin.vert", "fish.frag", defines={"FINS": 1},
-            attributes=(*attr.FIN_VERTEX, attr.FISH_INSTANCE, attr.FISH_FIN_COLOUR,
-                        attr.FISH_TINT),
+            ctx, "fish_fin.vert", "fish.frag", defines={"FINS": 1}, attributes=fin_attributes,
         )
-        for program in (self.body_program, self.body_lit_program, self.fin_program):
+        # Fish up close (SceneFeatures.fish_detail): fins with rays and soft edges, their own
+        # program so that plain fins keep their cost.
+        self.detail_fin_program = create_program(
+            ctx, "fish_fin.vert", "fish.frag", defines={"FINS": 1, "FIN_DETAIL": 1},
+            attributes=fin_attributes,
+        )
+        self.detail = False
+        for program in (self.body_program, self.body_lit_program, self.fin_program,
+                        self.detail_fin_program):
             FRAME.bind(program)
             CausticsTexture.bind(program)
             program["u_frames"] = FRAMES_UNIT
@@ -152,6 +166,7 @@ class FishPass:
         self.patterns: moderngl.TextureArray | None = None
         self.appearance: FishAppearance | None = None
         self._looks = np.zeros((0, INSTANCE_WIDTH), dtype=np.float32)
+        self.present_rows = np.zeros(0, dtype=np.int32)  # fish of the last prepare, not absent
         self.triangles_drawn = 0
         self.fish_per_level = np.zeros(len(self.levels), dtype=np.int64)
         self.prepare_seconds = 0.0
@@ -175,8 +190,7 @@ class FishPass:
             body_program = (self.body_lit_program if index >= self.vertex_lit_from
                             else self.body_program)
             body_instance = instance_format(body_program)
-            for obj in (level.body_vao, level.fins_vao, level.body_instances,
-                        level.fin_instances):
+            for obj in (*level.vertex_arrays(), level.body_instances, level.fin_instances):
                 if obj is not None:
                     obj.release()
             level.body_instances = self.ctx.buffer(reserve=row_bytes * capacity, dynamic=True)
@@ -187,12 +201,12 @@ class FishPass:
                  (level.body_instances, body_instance[0], *body_instance[1])],
                 index_buffer=level.body, index_element_size=4,
             )
-            level.fins_vao = self.ctx.vertex_array(
-                self.fin_program,
+            level.fins_vao, level.detail_fins_vao = (self.ctx.vertex_array(
+                program,
                 [(level.fin_vertices, FIN_FORMAT, *attr.FIN_VERTEX),
                  (level.fin_instances, fin_instance[0], *fin_instance[1])],
                 index_buffer=level.fins, index_element_size=4,
-            )
+            ) for program in (self.fin_program, self.detail_fin_program))
         self.capacity = capacity
 
     def set_appearance(self, appearance: FishAppearance) -> None:
@@ -213,6 +227,24 @@ class FishPass:
         looks[:, 5:9] = info[:, 1]
         looks[:, 9:12] = info[:, 2, :3]
         self._looks = looks
+        self._apply_sheen()
+
+    def set_detail(self, detail: bool) -> None:
+        """Fish up close on or off: rayed, soft-edged fins and a wet sheen."""
+        if detail != self.detail:
+            self.detail = detail
+            self._apply_sheen()
+
+    def _apply_sheen(self) -> None:
+        """Wet skin: with detail, a stronger and tighter highlight than the variety's own."""
+        if self.appearance is None:
+            return
+        material = self.appearance.info_rows()[:, 0]
+        if self.detail:
+            self._looks[:, 3] = np.minimum(material[:, 2] * SHEEN_GAIN + SHEEN_FLOOR, 1.0)
+            self._looks[:, 4] = material[:, 3] * SHEEN_TIGHTENING
+        else:
+            self._looks[:, 3:5] = material[:, 2:4]
 
     def _upload_patterns(self, patterns: np.ndarray) -> None:
         """The skin patterns (P, H, W, 3) uint8 as a mipmapped texture array."""
@@ -264,6 +296,7 @@ class FishPass:
         k = len(poses)
         self.triangles_drawn = 0
         self.fish_per_level[:] = 0
+        self.present_rows = np.zeros(0, dtype=np.int32)
         if k == 0:
             return
         if self.appearance is None or k > self.appearance.n_fish:
@@ -281,6 +314,7 @@ class FishPass:
         if len(order) == 0:
             return
         self._upload_frames(poses, lengths)
+        self.present_rows = np.flatnonzero(~absent).astype(np.int32)
         counts = np.diff(starts)
         self.fish_per_level[:] = counts
         rows = self._looks[order]
@@ -319,7 +353,8 @@ class FishPass:
             for level, count in reversed(list(zip(self.levels, self.fish_per_level,
                                                   strict=True))):
                 if count and level.fin_triangles:
-                    level.fins_vao.render(moderngl.TRIANGLES, instances=int(count))
+                    vao = level.detail_fins_vao if self.detail else level.fins_vao
+                    vao.render(moderngl.TRIANGLES, instances=int(count))
         ctx.disable(moderngl.BLEND)
         ctx.enable(moderngl.CULL_FACE)
 
@@ -344,6 +379,6 @@ class FishPass:
                 if obj is not None:
                     obj.release()
         for obj in (self.frames, self.patterns, self.body_program, self.body_lit_program,
-                    self.fin_program):
+                    self.fin_program, self.detail_fin_program):
             if obj is not None:
                 obj.release()

@@ -16,13 +16,16 @@ import numpy as np
 from aquarium.body import FishModel
 from aquarium.render.appearance import FishAppearance, fish_appearance
 from aquarium.render.cameras import Camera
+from aquarium.render.contact_shadows import ContactShadowPass
 from aquarium.render.context import RenderTarget
 from aquarium.render.features import SceneFeatures
 from aquarium.render.fish_pass import FishPass
 from aquarium.render.marker_pass import MarkerPass
 from aquarium.render.tank_pass import TankPass
 from aquarium.render.uniforms import FRAME
-from aquarium.render.water.caustics import FLOOR_STRENGTH, CausticsTexture, caustic_uniforms
+from aquarium.render.water.bubbles import default_air_stone
+from aquarium.render.water.caustics import FLOOR_STRENGTH, caustic_uniforms
+from aquarium.render.water.water_layer import WaterLayer
 from aquarium.tank import DEFAULT_TANK, Tank
 
 
@@ -51,6 +54,7 @@ class Scene:
     seed : seeds the gravel.
     lighting : light and water.
     features : which additions to the bare tank are drawn (default: the minimal scene).
+    air_stone : (3,) m, where the bubbles rise from (default: ``default_air_stone(tank)``).
     """
 
     def __init__(
@@ -61,6 +65,7 @@ class Scene:
         seed: int = 0,
         lighting: Lighting | None = None,
         features: SceneFeatures | None = None,
+        air_stone: np.ndarray | None = None,
     ):
         self.ctx = ctx
         # GL's defaults, set explicitly: every mesh here is wound counter-clockwise outside.
@@ -73,8 +78,12 @@ class Scene:
         self.frame_block = ctx.buffer(reserve=FRAME.dtype.itemsize, dynamic=True)
         self.tank_pass = TankPass(ctx, tank, seed=seed)
         self.fish = FishPass(ctx, model if model is not None else FishModel())
+        self.fish.set_detail(self.features.fish_detail)
+        self._contact_shadows: ContactShadowPass | None = None  # built on first use
         self.markers = MarkerPass(ctx)
-        self.caustics = CausticsTexture(ctx)
+        self.water = WaterLayer(
+            ctx, tank, self.lighting.light_direction,
+            default_air_stone(tank) if air_stone is None else air_stone, seed=seed)
         self.time_s = 0.0  # the clock of the last frame drawn
         # The tank is static: for an unmoved camera its shaded pixels and depth are copied
         # from the last frame's, which on a software rasteriser saves most of a frame (fill).
@@ -91,6 +100,7 @@ class Scene:
     def set_features(self, features: SceneFeatures) -> None:
         """Turn additions to the bare tank on or off (the window's panel toggles)."""
         self.features = features
+        self.fish.set_detail(features.fish_detail)
         self.invalidate_background()
 
     def set_fish_looks(self, n_fish: int, seed: int = 0) -> FishAppearance:
@@ -107,7 +117,7 @@ class Scene:
         strength = FLOOR_STRENGTH if self.features.caustics else 0.0
         return FRAME.pack(
             time_s=time_s,
-            **caustic_uniforms(self.caustics.layers, strength),
+            **caustic_uniforms(self.water.caustics.layers, strength),
             view_projection=camera.view_projection,
             camera=camera.ray_uniform,
             light_direction=np.append(direction / np.linalg.norm(direction), 0.0),
@@ -137,8 +147,7 @@ class Scene:
         self.frame_block.write(self.frame_values(camera, self.time_s))
         self.frame_block.bind_to_uniform_block(FRAME.binding)
         features = self.features
-        if features.caustics:
-            self.caustics.use()
+        self.water.use_textures(features)
         # A blit would also write the integer ID attachment, which GL forbids from a colour
         # source, so targets with IDs always draw the tank.
         # (A window's default framebuffer lists no attachments; it has one colour buffer.)
@@ -162,7 +171,7 @@ class Scene:
             # and keep it for the frames that follow.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
-            self.tank_pass.draw_opaque(caustics=features.caustics)
+            self._draw_tank()
             self._store_background(framebuffer, key)
             fish.draw_bodies()
         else:
@@ -171,9 +180,18 @@ class Scene:
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
             fish.draw_bodies()
-            self.tank_pass.draw_opaque(caustics=features.caustics)
+            self._draw_tank()
+        if features.fish_detail:
+            if self._contact_shadows is None:
+                self._contact_shadows = ContactShadowPass(self.ctx, fish)
+            self._contact_shadows.draw()
+        self.water.draw(features, camera)
         fish.draw_fins()
         self._last_key = key
+
+    def _draw_tank(self) -> None:
+        """Everything opaque that is not a fish and does not move (what a still camera keeps)."""
+        self.tank_pass.draw_opaque(caustics=self.features.caustics)
 
     def _clear(self, target: RenderTarget | moderngl.Framebuffer) -> None:
         if isinstance(target, RenderTarget):
@@ -226,5 +244,7 @@ class Scene:
         self.tank_pass.release()
         self.fish.release()
         self.markers.release()
-        self.caustics.release()
+        self.water.release()
+        if self._contact_shadows is not None:
+            self._contact_shadows.release()
         self.frame_block.release()
