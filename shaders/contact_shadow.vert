@@ -1,8 +1,8 @@
 #version 330 core
 // A soft shadow on the floor under each fish, instanced from the ring frames already uploaded
 // for the bodies (fish_vertex.glsl's texture): an ellipse from the snout's ring to the last
-// ring, as wide as the widest ring, cast along the light onto the floor and blurred and
-// faded with the fish's height above it.
+// ring, as wide as the widest ring, cast along the light onto the floor, blurred and faded
+// with the fish's height above it.
 #include "frame_block.glsl"
 
 uniform sampler2D u_frames;
@@ -31,12 +31,23 @@ void main() {
     float half_length = 0.5 * length(axis);
     axis = half_length > 1e-6 ? axis / (2.0 * half_length) : vec2(1.0, 0.0);
     vec2 side = vec2(-axis.y, axis.x);
-    // A light the size of the bright surface patch blurs the shadow with height.
-    float blur = 0.012 + 0.22 * height;
+    // A contact shadow: only a fish near the floor casts one, fading out by one body length
+    // up. Farther up it would be faint and wide, and blended fill is what a software
+    // rasteriser pays for, so the quad collapses to nothing (no pixels) there.
+    float body = 2.0 * half_length;
+    float contact = 1.0 - smoothstep(0.25 * body, body, height);
+    if (contact <= 0.0) {
+        v_corner = vec2(0.0);
+        v_darkness = 0.0;
+        gl_Position = vec4(2.0, 2.0, 2.0, 1.0);  // outside the clip volume
+        return;
+    }
+    // The bright surface patch above is a broad light: the shadow blurs with height.
+    float blur = 0.08 * body + 0.25 * height;
     float a = half_length + blur;
     float b = half_width + blur;
     // The same darkness spread over a larger blur: the sum stays, the peak falls.
-    v_darkness = 0.55 * (half_length * half_width) / (a * b) / (1.0 + 4.0 * height);
+    v_darkness = 0.5 * contact * (half_length * half_width) / (a * b);
     v_corner = in_corner;
     vec2 xz = at + in_corner.x * a * axis + in_corner.y * b * side;
     gl_Position = view_projection * vec4(xz.x, tank_lower.y + 0.0015, xz.y, 1.0);
