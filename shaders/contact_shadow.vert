@@ -31,11 +31,11 @@ void main() {
     float half_length = 0.5 * length(axis);
     axis = half_length > 1e-6 ? axis / (2.0 * half_length) : vec2(1.0, 0.0);
     vec2 side = vec2(-axis.y, axis.x);
-    // A contact shadow: only a fish near the floor casts one, fading out by one body length
+    // A contact shadow: only a fish near the floor casts one, fading out by 0.6 body lengths
     // up. Farther up it would be faint and wide, and blended fill is what a software
     // rasteriser pays for, so the quad collapses to nothing (no pixels) there.
     float body = 2.0 * half_length;
-    float contact = 1.0 - smoothstep(0.25 * body, body, height);
+    float contact = 1.0 - smoothstep(0.1 * body, 0.6 * body, height);
     if (contact <= 0.0) {
         v_corner = vec2(0.0);
         v_darkness = 0.0;
@@ -43,7 +43,7 @@ void main() {
         return;
     }
     // The bright surface patch above is a broad light: the shadow blurs with height.
-    float blur = 0.08 * body + 0.25 * height;
+    float blur = 0.04 * body + 0.15 * height;
     float a = half_length + blur;
     float b = half_width + blur;
     // The same darkness spread over a larger blur: the sum stays, the peak falls.

@@ -16,7 +16,7 @@ in vec3 v_world;
 in vec3 v_lit;
 in vec4 v_water;
 #if defined(CAUSTICS)
-in vec3 v_direct;
+in float v_direct_share;
 #endif
 
 layout(location = 0) out vec4 out_colour;
@@ -24,7 +24,8 @@ layout(location = 1) out int out_id;
 
 void main() {
 #if defined(CAUSTICS)
-    vec3 colour = v_lit + caustic_light(v_world) * v_direct;
+    // ambient + c * direct = (ambient + direct) * (1 + (c - 1) * share)
+    vec3 colour = v_lit * (1.0 + (caustic_light(v_world) - 1.0) * v_direct_share);
 #else
     vec3 colour = v_lit;
 #endif

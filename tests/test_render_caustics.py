@@ -87,8 +87,9 @@ def empty_tank(gl_context):
 
 def predicted_floor(scene: Scene, camera: OrthoCamera, plain: np.ndarray, time_s: float):
     """The floor with caustics from the picture without them: the water in front stays, and
-    the floor's light ambient + direct becomes ambient + c * direct (per channel), c from the
-    CPU twin. Also returns the mask of floor pixels."""
+    the floor's light ambient + direct becomes (ambient + direct) (1 + (c - 1) s), s the
+    direct light's share of the luminance (lighting.glsl's direct_share), c from the CPU
+    twin. Also returns the mask of floor pixels and c."""
     lit, tank = scene.lighting, scene.tank
     light = np.asarray(lit.light_direction) / np.linalg.norm(lit.light_direction)
     points = floor_points(camera)
@@ -97,7 +98,9 @@ def predicted_floor(scene: Scene, camera: OrthoCamera, plain: np.ndarray, time_s
     ambient = np.asarray(lit.ambient_top)  # the floor faces up
     direct = light[1] * np.asarray(lit.light_colour)
     water = water_added_from_above(lit, tank.height)
-    gain = (ambient + c[..., None] * direct) / (ambient + direct)
+    luminance = np.array([0.2126, 0.7152, 0.0722])
+    share = direct @ luminance / ((direct + ambient) @ luminance)
+    gain = (1.0 + (c - 1.0) * share)[..., None]
     inside = (np.abs(points[..., 0]) < tank.width / 2 - 0.005) & (
         np.abs(points[..., 2]) < tank.depth / 2 - 0.005)
     return water + (plain - water) * gain, inside, c
@@ -111,8 +114,8 @@ def test_caustics_lie_where_the_cpu_twin_puts_them_and_move(empty_tank):
         predicted, inside, _ = predicted_floor(scene, camera, plain, time_s)
         error = np.abs(lit - predicted)[inside]
         # Both pictures are rounded to bytes (±0.5 each, the plain one's error amplified by
-        # the caustic gain, at most gain * 255 / 255 ~ 2.4) and the GPU's bilinear weights
-        # have 8 bits: on average well under a grey level.
+        # the caustic gain, at most ~2.4) and the GPU's bilinear weights have 8 bits: on
+        # average well under a grey level.
         assert error.mean() < 1.0
         assert np.quantile(error, 0.99) < 4.0
     # The clock moves them: after 4 s the layers have drifted ~10 cm, several cells.

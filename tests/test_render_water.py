@@ -201,13 +201,13 @@ def shadow_darkening(scene, height: float) -> tuple[np.ndarray, OrthoCamera]:
 
 
 def test_fish_darken_the_floor_under_them_softer_when_higher(water_scene):
-    low, camera = shadow_darkening(water_scene, 0.04)
-    high, _ = shadow_darkening(water_scene, 0.13)
+    low, camera = shadow_darkening(water_scene, 0.03)
+    high, _ = shadow_darkening(water_scene, 0.09)
     assert low.min() >= 0 and high.min() >= 0  # a shadow only darkens
     # Where: under the fish's middle (snout to tail base, straight fish facing +x: 1.5/7 L
     # behind G), cast along the light onto the floor.
     light = np.array([0.25, 1.0, 0.30]) / np.linalg.norm([0.25, 1.0, 0.30])
-    middle = np.array([-1.5 / 7 * 0.2, 0.04, 0.0])
+    middle = np.array([-1.5 / 7 * 0.2, 0.03, 0.0])
     on_floor = middle - light * middle[1] / light[1]
     rows, cols = np.nonzero(low)
     weights = low[rows, cols]
@@ -215,8 +215,8 @@ def test_fish_darken_the_floor_under_them_softer_when_higher(water_scene):
     expected = camera.ortho.project(on_floor)
     # The body hides part of the shadow from above, pulling the seen centroid away from it.
     assert np.linalg.norm(centroid - expected) / camera.ortho.pixels_per_metre < 0.02
-    # Higher up: fainter and spread wider; a body length (0.2 m) up, none.
+    # Higher up: fainter and spread wider; 0.6 body lengths (0.12 m) up, none.
     assert 0 < high.max() < 0.6 * low.max()
     assert np.count_nonzero(high > 1) > np.count_nonzero(low > 1)
-    none, _ = shadow_darkening(water_scene, 0.21)
+    none, _ = shadow_darkening(water_scene, 0.13)
     assert not none.any()

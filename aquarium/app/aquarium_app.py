@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import signal
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import datetime
 from pathlib import Path
 
@@ -88,7 +88,9 @@ class AquariumApp:
         self.scene = Scene(self.ctx, options.tank, seed=options.seed)
         self.looks_pool: FishAppearance = fish_appearance(LOOK_POOL, seed=options.seed)
         self.camera = CameraControl(tank=options.tank, mode=options.camera)
-        self.ui = UiState()
+        features = self.scene.features
+        self.ui = UiState(caustics=features.caustics, shafts=features.shafts,
+                          bubbles=features.bubbles)
         self.picker = Picker(self.scene)
         self.present = PresentPass(self.ctx)
         self.target: RenderTarget | None = None
@@ -203,8 +205,15 @@ class AquariumApp:
         poses = self.sim.draw_poses()
         self._drawn_poses = poses
         self.scene.render(self.target, camera, poses if len(poses) else None,
-                          self.sim.lengths if len(poses) else None)
+                          self.sim.lengths if len(poses) else None, time_s=self._draw_time())
         self._draw_markers()
+
+    def _draw_time(self) -> float:
+        """The simulated time (s) of the drawn poses, which the water moves by: it pauses and
+        runs slow or fast with the simulation."""
+        clock = self.sim.clock
+        fraction = 1.0 if clock.paused else clock.fraction
+        return (self.sim.frame - 1 + fraction) / clock.fps
 
     def _update_looks(self) -> None:
         key = (self.sim.roster, self.ui.selected)
@@ -281,6 +290,9 @@ class AquariumApp:
             self.sim.scheduler.clear_points(int(command.value))
         elif name == "scene_options":
             self.scene.set_options(fog=self.ui.fog, glass=self.ui.glass)
+        elif name == "scene_features":
+            self.scene.set_features(replace(self.scene.features, caustics=self.ui.caustics,
+                                            shafts=self.ui.shafts, bubbles=self.ui.bubbles))
         else:
             raise ValueError(f"unknown command {name!r}")
 

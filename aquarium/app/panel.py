@@ -129,6 +129,13 @@ def _view(ui: UiState, camera_mode: str, commands: list[Command]) -> None:
     glass_changed, ui.glass = imgui.checkbox("glass", ui.glass)
     if fog_changed or glass_changed:
         commands.append(Command("scene_options"))
+    caustics_changed, ui.caustics = imgui.checkbox("caustics", ui.caustics)
+    imgui.same_line()
+    shafts_changed, ui.shafts = imgui.checkbox("shafts", ui.shafts)
+    imgui.same_line()
+    bubbles_changed, ui.bubbles = imgui.checkbox("bubbles", ui.bubbles)
+    if caustics_changed or shafts_changed or bubbles_changed:
+        commands.append(Command("scene_features"))
 
 
 def _capture(ui: UiState, stats: FrameStats, commands: list[Command]) -> None:

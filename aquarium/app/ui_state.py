@@ -23,6 +23,9 @@ class UiState:
     show_markers: bool = True
     fog: bool = True
     glass: bool = True
+    caustics: bool = True  # the full scene's water (SceneFeatures), toggled in the panel
+    shafts: bool = True
+    bubbles: bool = True
     panel_in_screenshot: bool = False
     show_panel: bool = True
     message: str = ""  # the last refusal or notice, shown in the panel

@@ -51,9 +51,16 @@ def render_to_file(
         target = RenderTarget(ctx, size, samples=samples)
         view = camera_for(camera, size, tank)
 
+        fps = motion.fps if motion is not None else 30.0
+        drawn = 0
+
         def frame() -> np.ndarray:
+            nonlocal drawn
             poses = motion.step() if motion is not None else None
-            scene.render(target, view, poses, motion.lengths if poses is not None else None)
+            # The water moves by the video's clock: frame n is at n / fps.
+            scene.render(target, view, poses, motion.lengths if poses is not None else None,
+                         time_s=drawn / fps)
+            drawn += 1
             image = target.read_rgb()
             check_gl_error(ctx, "render")
             return image
@@ -61,7 +68,6 @@ def render_to_file(
         if not video:
             write_png(out, frame())
             return
-        fps = motion.fps if motion is not None else 30.0
         with video_writer(out, size, fps) as writer:
             bar = tqdm(range(frames), desc=f"render {out.name}", unit="frame", file=progress,
                        disable=progress is None, leave=False)

@@ -15,7 +15,7 @@ from aquarium.render.water.billboards import QUAD_CORNERS, clip_per_metre
 from aquarium.tank import Tank
 
 N_BUBBLES = 56
-N_MOTES = 260
+N_MOTES = 140
 BUBBLE_RADIUS_M = (0.0012, 0.0032)
 BUBBLE_SPEED_M_S = (0.16, 0.26)  # small bubbles rise at ~0.2 m/s
 MOTE_RADIUS_M = (0.0005, 0.0012)

@@ -128,9 +128,7 @@ class CausticsTexture:
         size = self.layers.texels.shape[0]
         self.texture = ctx.texture((size, size), 1, np.ascontiguousarray(self.layers.texels))
         self.texture.repeat_x = self.texture.repeat_y = True
-        self.texture.build_mipmaps()
-        # One mip level per pixel, as for the gravel (trilinear costs fill on llvmpipe).
-        self.texture.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
+        self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
 
     @staticmethod
     def bind(program: moderngl.Program) -> None:

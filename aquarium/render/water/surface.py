@@ -13,7 +13,7 @@ from aquarium.render.uniforms import FRAME
 from aquarium.render.water.caustics import CausticsTexture
 from aquarium.tank import Tank
 
-CELLS_PER_METRE = 28.0  # as the walls: the water's fading is per vertex
+CELLS_PER_METRE = 10.0  # the water fades slowly across it; fewer triangles cost less
 
 
 def surface_triangles(tank: Tank, cells_per_metre: float = CELLS_PER_METRE) -> np.ndarray:
