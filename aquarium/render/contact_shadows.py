@@ -7,7 +7,6 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from aquarium.render.context import translucent_writes
 from aquarium.render.fish_pass import FRAMES_UNIT, FishPass
 from aquarium.render.shaders import create_program
 from aquarium.render.uniforms import FRAME
@@ -33,8 +32,8 @@ class ContactShadowPass:
         self.vao: moderngl.VertexArray | None = None
 
     def draw(self) -> None:
-        """Darken the floor under every fish present in the fish pass's last frame (after the
-        opaque scene: depth tested, not written)."""
+        """Darken the floor under every fish present in the fish pass's last frame: after the
+        opaque scene, within ``translucent_writes`` (depth tested, not written)."""
         present = self.fish.present_rows
         if not len(present):
             return
@@ -46,8 +45,7 @@ class ContactShadowPass:
         ctx.enable(moderngl.DEPTH_TEST | moderngl.BLEND)
         ctx.disable(moderngl.CULL_FACE)
         ctx.blend_func = moderngl.ZERO, moderngl.ONE_MINUS_SRC_ALPHA
-        with translucent_writes(ctx.fbo, ids=False):
-            self.vao.render(moderngl.TRIANGLES, instances=len(present))
+        self.vao.render(moderngl.TRIANGLES, instances=len(present))
         ctx.disable(moderngl.BLEND)
         ctx.enable(moderngl.CULL_FACE)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA

@@ -17,7 +17,7 @@ from aquarium.body import FishModel
 from aquarium.render.appearance import FishAppearance, fish_appearance
 from aquarium.render.cameras import Camera
 from aquarium.render.contact_shadows import ContactShadowPass
-from aquarium.render.context import RenderTarget
+from aquarium.render.context import RenderTarget, translucent_writes
 from aquarium.render.features import SceneFeatures
 from aquarium.render.fish_pass import FishPass
 from aquarium.render.marker_pass import MarkerPass
@@ -181,11 +181,15 @@ class Scene:
             self.ctx.viewport = (0, 0, *camera.size)
             fish.draw_bodies()
             self._draw_tank()
-        if features.fish_detail:
-            if self._contact_shadows is None:
-                self._contact_shadows = ContactShadowPass(self.ctx, fish)
-            self._contact_shadows.draw()
-        self.water.draw(features, camera)
+        if features.fish_detail or self.water.draws(features):
+            # One block for all of them: on llvmpipe every change of the target's write masks
+            # rebinds it and flushes the work queued so far (~0.5 ms a pass measured).
+            with translucent_writes(self.ctx.fbo, ids=False):
+                if features.fish_detail:
+                    if self._contact_shadows is None:
+                        self._contact_shadows = ContactShadowPass(self.ctx, fish)
+                    self._contact_shadows.draw()
+                self.water.draw(features, camera)
         fish.draw_fins()
         self._last_key = key
 

@@ -8,7 +8,6 @@ import moderngl
 import numpy as np
 
 from aquarium.render.cameras import Camera
-from aquarium.render.context import translucent_writes
 from aquarium.render.shaders import create_program
 from aquarium.render.uniforms import FRAME
 from aquarium.render.water.billboards import QUAD_CORNERS, clip_per_metre
@@ -81,16 +80,16 @@ class BubblePass:
             self._parts.append((program, instances, vao, len(constants)))
 
     def draw(self, camera: Camera) -> None:
-        """Blend the bubbles and motes over the target (depth tested, not written)."""
+        """Blend the bubbles and motes over the target, within ``translucent_writes`` (depth
+        tested, not written)."""
         ctx = self.ctx
         scale = tuple(clip_per_metre(camera, self.tank.lower + self.tank.size / 2))
         ctx.enable(moderngl.DEPTH_TEST | moderngl.BLEND)
         ctx.disable(moderngl.CULL_FACE)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        with translucent_writes(ctx.fbo, ids=False):
-            for program, _, vao, count in self._parts:
-                program["u_clip_per_metre"] = scale
-                vao.render(moderngl.TRIANGLES, instances=count)
+        for program, _, vao, count in self._parts:
+            program["u_clip_per_metre"] = scale
+            vao.render(moderngl.TRIANGLES, instances=count)
         ctx.disable(moderngl.BLEND)
         ctx.enable(moderngl.CULL_FACE)
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from aquarium.render.context import translucent_writes
 from aquarium.render.shaders import create_program
 from aquarium.render.uniforms import FRAME
 from aquarium.tank import Tank
@@ -65,13 +64,13 @@ class ShaftPass:
             (self.corners, "2f", "in_corner"), (self.instances, "4f/i", "in_shaft")])
 
     def draw(self) -> None:
-        """Add the shafts' light to the target (depth tested, not written)."""
+        """Add the shafts' light to the target, within ``translucent_writes`` (depth tested,
+        not written)."""
         ctx = self.ctx
         ctx.enable(moderngl.DEPTH_TEST | moderngl.BLEND)
         ctx.disable(moderngl.CULL_FACE)
         ctx.blend_func = moderngl.ONE, moderngl.ONE
-        with translucent_writes(ctx.fbo, ids=False):
-            self.vao.render(moderngl.TRIANGLES, instances=N_SHAFTS)
+        self.vao.render(moderngl.TRIANGLES, instances=N_SHAFTS)
         ctx.disable(moderngl.BLEND)
         ctx.enable(moderngl.CULL_FACE)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA

@@ -26,7 +26,9 @@ def surface_triangles(tank: Tank, cells_per_metre: float = CELLS_PER_METRE) -> n
 
 
 class SurfacePass:
-    """Draws the underside of the surface, opaque; the caustic texture must be in use."""
+    """Draws the underside of the surface, opaque; the caustic texture must be in use. Nothing
+    lies behind it in the water, so it needs no depth writes and may be drawn with the
+    translucent passes."""
 
     def __init__(self, ctx: moderngl.Context, tank: Tank):
         self.ctx = ctx

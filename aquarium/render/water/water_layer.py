@@ -51,10 +51,14 @@ class WaterLayer:
         if features.caustics or features.surface:
             self.caustics.use()
 
+    def draws(self, features: SceneFeatures) -> bool:
+        """Whether :meth:`draw` draws anything for ``features``."""
+        return features.surface or features.bubbles or features.shafts
+
     def draw(self, features: SceneFeatures, camera: Camera) -> None:
-        """After the opaque scene, before the fins: the surface seen from below (opaque, but
-        it ripples with the clock, so a still camera's cached tank does not hold it), then
-        bubbles and motes, then the shafts (added light)."""
+        """After the opaque scene, before the fins, within ``translucent_writes``: the surface
+        seen from below (opaque, but it ripples with the clock, so a still camera's cached
+        tank does not hold it), then bubbles and motes, then the shafts (added light)."""
         if features.surface:
             if self._surface is None:
                 self._surface = SurfacePass(self.ctx, self.tank)
