@@ -13,7 +13,8 @@ from aquarium.render.cameras import OrbitCamera, OrthoCamera
 from aquarium.render.context import RenderTarget
 from aquarium.render.features import SceneFeatures
 from aquarium.render.scene import Lighting, Scene
-from aquarium.render.water.bubbles import N_BUBBLES, bubble_constants, default_air_stone
+from aquarium.render.scenery.layout import air_stone_position
+from aquarium.render.water.bubbles import N_BUBBLES, bubble_constants
 from aquarium.tank import DEFAULT_TANK
 from aquarium.views import OrthoView
 
@@ -85,7 +86,7 @@ def bubble_centres(seed: int, time_s: float) -> np.ndarray:
     """(N, 3) m: bubble.vert's motion, computed here from the seeded constants."""
     rng = np.random.default_rng([seed, 20261217])
     k = bubble_constants(N_BUBBLES, rng).astype(np.float64)
-    source = default_air_stone(DEFAULT_TANK)
+    source = air_stone_position(DEFAULT_TANK)
     rise = DEFAULT_TANK.upper[1] - source[1]
     along = np.mod(k[:, 0] + time_s * k[:, 1] / rise, 1.0)
     swing = k[:, 4] * time_s + k[:, 5]

@@ -21,9 +21,10 @@ from aquarium.render.context import RenderTarget, translucent_writes
 from aquarium.render.features import SceneFeatures
 from aquarium.render.fish_pass import FishPass
 from aquarium.render.marker_pass import MarkerPass
+from aquarium.render.scenery.layout import air_stone_position
+from aquarium.render.scenery.scenery_pass import SceneryPass
 from aquarium.render.tank_pass import TankPass
 from aquarium.render.uniforms import FRAME
-from aquarium.render.water.bubbles import default_air_stone
 from aquarium.render.water.caustics import FLOOR_STRENGTH, caustic_uniforms
 from aquarium.render.water.water_layer import WaterLayer
 from aquarium.tank import DEFAULT_TANK, Tank
@@ -51,10 +52,10 @@ class Scene:
     ctx : the GL context (offscreen or a window's).
     tank : the tank to draw.
     model : the fish body model (default: the 0.2 m carp).
-    seed : seeds the gravel.
+    seed : seeds the gravel and the scenery's layout.
     lighting : light and water.
     features : which additions to the bare tank are drawn (default: the minimal scene).
-    air_stone : (3,) m, where the bubbles rise from (default: ``default_air_stone(tank)``).
+    air_stone : (3,) m, where the bubbles rise from (default: the scenery's air stone).
     """
 
     def __init__(
@@ -77,13 +78,14 @@ class Scene:
         self.features = features if features is not None else SceneFeatures.minimal()
         self.frame_block = ctx.buffer(reserve=FRAME.dtype.itemsize, dynamic=True)
         self.tank_pass = TankPass(ctx, tank, seed=seed)
+        self.scenery = SceneryPass(ctx, tank, seed=seed)
         self.fish = FishPass(ctx, model if model is not None else FishModel())
         self.fish.set_detail(self.features.fish_detail)
         self._contact_shadows: ContactShadowPass | None = None  # built on first use
         self.markers = MarkerPass(ctx)
         self.water = WaterLayer(
             ctx, tank, self.lighting.light_direction,
-            default_air_stone(tank) if air_stone is None else air_stone, seed=seed)
+            air_stone_position(tank) if air_stone is None else air_stone, seed=seed)
         self.time_s = 0.0  # the clock of the last frame drawn
         # The tank is static: for an unmoved camera its shaded pixels and depth are copied
         # from the last frame's, which on a software rasteriser saves most of a frame (fill).
@@ -141,7 +143,8 @@ class Scene:
     ) -> None:
         """Clear ``target`` and draw the tank with fish ``poses`` (K, 9) radians of
         ``lengths`` (K,) m (None: the model's length) seen by ``camera`` at ``time_s``, the
-        clock the water moves by (caustics, shafts, bubbles); one time, one picture."""
+        clock what is animated moves by (plants, caustics, shafts, bubbles); one time, one
+        picture."""
         framebuffer = target.framebuffer if isinstance(target, RenderTarget) else target
         self.time_s = float(time_s)
         self.frame_block.write(self.frame_values(camera, self.time_s))
@@ -161,26 +164,29 @@ class Scene:
             fish.prepare(camera, poses, np.asarray(lengths, dtype=np.float64))
         else:
             fish.prepare(camera, np.zeros((0, 9)), np.zeros(0))
+        if self.features.plants:
+            self.scenery.set_plant_motion(self.time_s, poses)
         if cacheable and self._background_matches(key):
             self.ctx.copy_framebuffer(framebuffer, self._background[2])
             framebuffer.use()
             self.ctx.viewport = (0, 0, *camera.size)
-            fish.draw_bodies()
+            self._draw_moving()
         elif cacheable and key == self._last_key:
             # The camera has held still since the last frame: draw the tank alone once more
             # and keep it for the frames that follow.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
-            self._draw_tank()
+            self._draw_static()
             self._store_background(framebuffer, key)
-            fish.draw_bodies()
+            self._draw_moving()
         else:
-            # A moving camera (or a target with IDs): the bodies first, so the tank's pixels
-            # behind them fail the depth test before they are shaded.
+            # A moving camera (or a target with IDs): what moves first, then the static parts
+            # front to back, so pixels behind nearer ones fail the depth test before they
+            # are shaded.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
-            fish.draw_bodies()
-            self._draw_tank()
+            self._draw_moving()
+            self._draw_static()
         if features.fish_detail or self.water.draws(features):
             # One block for all of them: on llvmpipe every change of the target's write masks
             # rebinds it and flushes the work queued so far (~0.5 ms a pass measured).
@@ -193,9 +199,20 @@ class Scene:
         fish.draw_fins()
         self._last_key = key
 
-    def _draw_tank(self) -> None:
-        """Everything opaque that is not a fish and does not move (what a still camera keeps)."""
+    def _draw_static(self) -> None:
+        """What the background cache holds: the scenery, the tank, the room (with caustics,
+        the cache is keyed by the clock too)."""
+        if self.features.scenery:
+            self.scenery.draw_static()
         self.tank_pass.draw_opaque(caustics=self.features.caustics)
+        if self.features.room:
+            self.scenery.draw_room()
+
+    def _draw_moving(self) -> None:
+        """What is drawn afresh every frame, opaque: fish bodies and plants."""
+        self.fish.draw_bodies()
+        if self.features.plants:
+            self.scenery.draw_plants()
 
     def _clear(self, target: RenderTarget | moderngl.Framebuffer) -> None:
         if isinstance(target, RenderTarget):
@@ -246,6 +263,7 @@ class Scene:
     def release(self) -> None:
         self._release_background()
         self.tank_pass.release()
+        self.scenery.release()
         self.fish.release()
         self.markers.release()
         self.water.release()

@@ -21,13 +21,6 @@ MOTE_RADIUS_M = (0.0005, 0.0012)
 MOTE_SINK_M_S = (0.0008, 0.003)
 
 
-def default_air_stone(tank: Tank) -> np.ndarray:
-    """(3,) m: where the bubbles come from when the scenery does not say (the back left of
-    the floor, a little above it: an air stone's top)."""
-    return np.array([tank.lower[0] + 0.2 * tank.width, tank.lower[1] + 0.015,
-                     tank.lower[2] + 0.18 * tank.depth])
-
-
 def bubble_constants(n: int, rng: np.random.Generator) -> np.ndarray:
     """(n, 8) float32 per-bubble constants, bubble.vert's ``in_motion`` and ``in_wobble``:
     rise phase, speed (m/s), wobble (m), radius (m); wobble frequency (rad/s), its phase, the
