@@ -10,6 +10,7 @@ struct WaterRay {
     float path;       // metres of water between the entry point and p
     bool via_surface; // the ray comes in through the top (the water surface)
     float facing;     // |cos| of the angle between the ray and the entry face's normal
+    float middle_y;   // the height (m) of the middle of the ray's path through the water
 };
 
 WaterRay water_ray(vec3 p) {
@@ -33,6 +34,7 @@ WaterRay water_ray(vec3 p) {
     ray.path = max(dot(p - origin, dir) - enter, 0.0);
     ray.via_surface = tmin.y >= max(tmin.x, tmin.z) && tmin.y > 0.0;
     ray.facing = tmin.y >= max(tmin.x, tmin.z) ? abs(dir.y) : max(abs(dir.x), abs(dir.z));
+    ray.middle_y = p.y - 0.5 * ray.path * dir.y;
     return ray;
 }
 
@@ -43,7 +45,13 @@ WaterRay water_ray(vec3 p) {
 vec4 water_view(vec3 p) {
     WaterRay ray = water_ray(p);
     float transmitted = exp(-water_colour.a * ray.path);
-    vec3 added = water_colour.rgb * (1.0 - transmitted);
+    // Shallow water glows with the light scattered down from the surface: the colour the
+    // water adds shifts towards water_shallow near the top (water_shallow.a: how much; 0
+    // leaves water_colour exactly).
+    float shallow = clamp((ray.middle_y - tank_lower.y) / (tank_upper.y - tank_lower.y), 0.0, 1.0);
+    vec3 scattered = water_colour.rgb
+        + water_shallow.a * shallow * shallow * (water_shallow.rgb - water_colour.rgb);
+    vec3 added = scattered * (1.0 - transmitted);
     if (ray.via_surface) {
         float fresnel = 0.02 + 0.98 * pow(1.0 - ray.facing, 5.0);
         added = added * (1.0 - fresnel) + vec3(0.55, 0.68, 0.72) * fresnel;

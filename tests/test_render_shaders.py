@@ -75,7 +75,7 @@ def test_missing_attribute_is_reported(ctx):
 def test_frame_block_layout_is_std140_and_matches_gl(ctx):
     dtype = FRAME.dtype
     # std140 by hand: a mat4 (64 bytes), eight vec4s, a vec2 at 192, floats at 200 and 204,
-    # two vec4s at 208 and 224, the block rounded up to 16 bytes.
+    # three vec4s at 208, 224 and 240, the block rounded up to 16 bytes.
     assert dtype.fields["view_projection"][1] == 0
     assert dtype.fields["camera"][1] == 64
     assert dtype.fields["tank_upper"][1] == 64 + 16 * 7
@@ -84,7 +84,8 @@ def test_frame_block_layout_is_std140_and_matches_gl(ctx):
     assert dtype.fields["time_s"][1] == 204
     assert dtype.fields["caustic_a"][1] == 208
     assert dtype.fields["caustic_b"][1] == 224
-    assert dtype.itemsize == 240
+    assert dtype.fields["water_shallow"][1] == 240
+    assert dtype.itemsize == 256
     program = create_program(ctx, "tank.vert", "tank.frag")
     assert program["Frame"].size == dtype.itemsize
 

@@ -126,6 +126,10 @@ def test_shafts_only_add_light(water_scene):
     assert np.all(lit >= bare)  # added (blend ONE, ONE): nothing darkens
     brighter = (lit - bare).max(axis=-1) > 2
     assert 0.02 < brighter.mean() < 0.5  # a few bands, not a wash over the picture
+    # With them the water's own colour brightens towards the surface (the same light,
+    # scattered): more near the top of the tank than near the floor.
+    gain = (lit - bare).sum(axis=-1)
+    assert gain[:60].mean() > gain[120:].mean() + 1.0
 
 
 def test_the_surface_shows_from_below_only(water_scene):

@@ -39,6 +39,9 @@ class Lighting:
     ambient_top: tuple[float, float, float] = (0.30, 0.40, 0.43)
     ambient_bottom: tuple[float, float, float] = (0.20, 0.18, 0.14)
     water_colour: tuple[float, float, float] = (0.08, 0.25, 0.27)
+    # The full scene's water just under the surface, where the light scattered from above
+    # brightens it (drawn with the shafts: the same light).
+    shallow_water_colour: tuple[float, float, float] = (0.12, 0.38, 0.44)
     extinction_per_m: float = 0.9
     depth_darkening: float = 0.35
     background: tuple[float, float, float] = (0.035, 0.04, 0.045)
@@ -119,6 +122,8 @@ class Scene:
         strength = FLOOR_STRENGTH if self.features.caustics else 0.0
         return FRAME.pack(
             time_s=time_s,
+            water_shallow=np.append(lit.shallow_water_colour,
+                                    1.0 if self.features.shafts else 0.0),
             **caustic_uniforms(self.water.caustics.layers, strength),
             view_projection=camera.view_projection,
             camera=camera.ray_uniform,

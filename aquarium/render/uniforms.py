@@ -95,6 +95,9 @@ FRAME = UniformBlock(
         # caustics.glsl: xyz per layer 1 / tile and drift / tile; a.w strength, b.w gain
         ("vec4", "caustic_a"),
         ("vec4", "caustic_b"),
+        # rgb the water's colour just under the surface, lit from above; a how much of it
+        # (0: the water is water_colour throughout)
+        ("vec4", "water_shallow"),
     ),
 )
 
