@@ -6,6 +6,7 @@
 // lean are each bounded by the uniforms below.
 #include "frame_block.glsl"
 #include "lighting.glsl"
+#include "caustics.glsl"
 
 #define PUSHING_FISH 8
 
@@ -59,7 +60,10 @@ void main() {
     vec3 v = towards_camera(p);
     n = dot(n, v) < 0.0 ? -n : n;  // both sides of a leaf are seen
     vec3 albedo = in_colour * (0.75 + 0.4 * along);  // younger, lighter leaf towards the tip
-    vec3 lit = shade(p, n, albedo, 0.12, 16.0);
+    vec3 multiply;
+    vec3 add;
+    light_terms_caustic(n, v, 0.12, 16.0, caustic_light_vertex(p), multiply, add);
+    vec3 lit = (albedo * multiply + add) * depth_light(p);
     // Light shining through the leaf from behind.
     lit += 0.30 * albedo * max(dot(-n, light_direction.xyz), 0.0) * light_colour.rgb * depth_light(p);
     v_colour = through_water(lit, p);

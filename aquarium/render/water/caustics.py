@@ -42,9 +42,9 @@ def caustic_tile(size: int = TILE_PX, seed: int = 7, ripple_px: float = 9.0,
     rng = np.random.default_rng(seed)
     n = size * oversample
     height = periodic_noise((n, n), ripple_px * oversample, rng)
-    gy, gx = np.gradient(height)  # per ray spacing; periodic interior, ends wrap below
-    gy[0], gy[-1] = (height[1] - height[-1]) / 2, (height[0] - height[-2]) / 2
-    gx[:, 0], gx[:, -1] = (height[:, 1] - height[:, -1]) / 2, (height[:, 0] - height[:, -2]) / 2
+    # Central differences that wrap round, as the tile does (per ray spacing).
+    gy = (np.roll(height, -1, axis=0) - np.roll(height, 1, axis=0)) / 2
+    gx = (np.roll(height, -1, axis=1) - np.roll(height, 1, axis=1)) / 2
     bend = focus * ripple_px * oversample ** 2
     rows, cols = np.mgrid[0:n, 0:n].astype(np.float64)
     land_r = np.floor((rows - bend * gy) / oversample).astype(np.int64) % size
