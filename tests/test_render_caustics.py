@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from aquarium.render.cameras import OrthoCamera
+from aquarium.render.cameras import OrbitCamera, OrthoCamera
 from aquarium.render.context import RenderTarget
 from aquarium.render.features import SceneFeatures
 from aquarium.render.scene import Lighting, Scene
@@ -149,3 +149,27 @@ def test_one_time_one_picture_and_caustics_off_is_the_bare_tank(empty_tank):
     # Without caustics the clock changes nothing.
     np.testing.assert_array_equal(picture(False, 0.0), picture(False, 9.0))
     assert TILE_PX / min(LAYER_TILES_M) < camera.ortho.pixels_per_metre  # level 0, as assumed
+
+
+def test_a_still_camera_keeps_the_tank_but_the_caustics_move_on(gl_context):
+    """The cached tank of a still camera leaves the floor out, which is drawn each frame: the
+    pictures are those of a fresh draw at each time."""
+    features = SceneFeatures(**{**SceneFeatures.minimal().__dict__, "caustics": True})
+    camera = OrbitCamera.fit_tank((320, 180))
+    still, fresh = Scene(gl_context, features=features), Scene(gl_context, features=features)
+    target = RenderTarget(gl_context, camera.size)
+    try:
+        pictures = []
+        for time_s in (0.0, 1.0, 2.0, 3.0):  # moving path, stores the tank, then cached
+            still.render(target, camera, time_s=time_s)
+            pictures.append(target.read_rgb().copy())
+            assert (still._background is not None) == (time_s >= 1.0)
+            fresh.invalidate_background()
+            fresh._last_key = None  # a first frame: everything drawn
+            fresh.render(target, camera, time_s=time_s)
+            np.testing.assert_array_equal(pictures[-1], target.read_rgb())
+        assert np.any(pictures[2] != pictures[3])  # the cached frames still move
+    finally:
+        target.release()
+        still.release()
+        fresh.release()

@@ -176,14 +176,16 @@ class Scene:
             framebuffer.use()
             self.ctx.viewport = (0, 0, *camera.size)
             self._draw_moving()
+            self._draw_moving_floor()
         elif cacheable and key == self._last_key:
             # The camera has held still since the last frame: draw the tank alone once more
             # and keep it for the frames that follow.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
-            self._draw_static()
+            self._draw_static(floor=not features.caustics)
             self._store_background(framebuffer, key)
             self._draw_moving()
+            self._draw_moving_floor()
         else:
             # A moving camera (or a target with IDs): what moves first, then the static parts
             # front to back, so pixels behind nearer ones fail the depth test before they
@@ -204,14 +206,23 @@ class Scene:
         fish.draw_fins()
         self._last_key = key
 
-    def _draw_static(self) -> None:
-        """What the background cache holds: the scenery, the tank, the room (with caustics,
-        the cache is keyed by the clock too)."""
+    def _draw_static(self, floor: bool = True) -> None:
+        """What the background cache holds: the scenery, the tank (without its ``floor``
+        when that moves), the room."""
         if self.features.scenery:
             self.scenery.draw_static()
-        self.tank_pass.draw_opaque(caustics=self.features.caustics)
+        if floor:
+            self.tank_pass.draw_opaque(caustics=self.features.caustics)
+        else:
+            self.tank_pass.draw_walls()
         if self.features.room:
             self.scenery.draw_room()
+
+    def _draw_moving_floor(self) -> None:
+        """With caustics the floor moves: a still camera's cached tank leaves it out and it is
+        drawn each frame, after what stands on it (the cached depth hides it there)."""
+        if self.features.caustics:
+            self.tank_pass.draw_floor(caustics=True)
 
     def _draw_moving(self) -> None:
         """What is drawn afresh every frame, opaque: fish bodies and plants."""
@@ -227,11 +238,8 @@ class Scene:
             target.clear(*self.lighting.background, 1.0, depth=1.0)
 
     def _key(self, framebuffer: moderngl.Framebuffer, camera: Camera) -> tuple[bytes, tuple]:
-        # Caustics move over the floor: with them the tank is one picture per clock time.
-        view = camera.view_projection.tobytes() + camera.ray_uniform.tobytes()
-        if self.features.caustics:
-            view += np.float64(self.time_s).tobytes()
-        return view, (framebuffer.size, framebuffer.samples)
+        return camera.view_projection.tobytes() + camera.ray_uniform.tobytes(), (
+            framebuffer.size, framebuffer.samples)
 
     def _background_matches(self, key: tuple[bytes, tuple]) -> bool:
         return self._background is not None and self._background[:2] == key

@@ -138,6 +138,11 @@ class TankPass:
     def draw_opaque(self, caustics: bool = False) -> None:
         """Floor (with ``caustics``: the caustic texture must be in use), walls (culled where
         they face away) and the glass edges (``show_glass``)."""
+        self.draw_floor(caustics)
+        self.draw_walls()
+
+    def draw_floor(self, caustics: bool = False) -> None:
+        """The gravel floor alone (with ``caustics``: the caustic texture must be in use)."""
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.gravel.use(0)
         if caustics:
@@ -145,6 +150,10 @@ class TankPass:
         else:
             self.program["u_surface"] = SURFACE_FLOOR
             self._vaos[SURFACE_FLOOR].render(moderngl.TRIANGLES)
+
+    def draw_walls(self) -> None:
+        """The walls and the glass edges, without the floor."""
+        self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.program["u_surface"] = SURFACE_WALL
         self._vaos[SURFACE_WALL].render(moderngl.TRIANGLES)
         if self.show_glass:
