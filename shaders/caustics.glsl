@@ -5,17 +5,18 @@
 //
 // The point is traced back along the light to the surface, where the ripples are; there two
 // layers of the pattern, of different scales, drift in different directions, and their
-// product (mean 1 by the gain) moves and changes shape. Strength 0 gives exactly 1.
+// product (mean 1 by the gain) moves and changes shape; the drift steps 15 times a second.
+// Strength 0 gives exactly 1.
 
 uniform sampler2D u_caustics;
 
-// caustic_a / caustic_b: x = 1 / tile (1/m), yz = drift / tile (1/s, along x and z);
-// a.w is the strength, b.w the gain.
+// caustic_a / caustic_b: x = 1 / tile (1/m), yz = the layer's drift so far (texture units,
+// stepped with the clock); a.w is the strength, b.w the gain.
 void caustic_coordinates(vec3 p, out vec2 uv_a, out vec2 uv_b) {
     vec3 l = light_direction.xyz;
     vec2 at = p.xz + l.xz * ((tank_upper.y - p.y) / max(l.y, 0.2));
-    uv_a = at * caustic_a.x + time_s * caustic_a.yz;
-    uv_b = at * caustic_b.x + time_s * caustic_b.yz;
+    uv_a = at * caustic_a.x + caustic_a.yz;
+    uv_b = at * caustic_b.x + caustic_b.yz;
 }
 
 float caustic_factor(float a, float b) {

@@ -16,7 +16,7 @@ const float SNELL_WINDOW_COS = 0.661;  // cos(asin(1 / 1.333))
 
 void main() {
     vec3 ray = camera.w > 0.5 ? normalize(v_world - camera.xyz) : camera.xyz;
-    vec2 uv = v_world.xz * caustic_a.x + time_s * caustic_a.yz;
+    vec2 uv = v_world.xz * caustic_a.x + caustic_a.yz;
     float ripple = texture(u_caustics, uv).r;
     vec3 sky = vec3(0.55, 0.68, 0.72) * (0.75 + 0.6 * ripple);
     vec3 mirrored = water_colour.rgb * (0.9 + 0.7 * ripple);

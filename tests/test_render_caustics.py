@@ -152,23 +152,27 @@ def test_one_time_one_picture_and_caustics_off_is_the_bare_tank(empty_tank):
 
 
 def test_a_still_camera_keeps_the_tank_but_the_caustics_move_on(gl_context):
-    """The cached tank of a still camera leaves the floor out, which is drawn each frame: the
-    pictures are those of a fresh draw at each time."""
+    """The cached tank of a still camera leaves the floor out; the floor is drawn onto it
+    once per caustic step (15 a second) and kept: every picture is that of a fresh draw at
+    its time."""
     features = SceneFeatures(**{**SceneFeatures.minimal().__dict__, "caustics": True})
     camera = OrbitCamera.fit_tank((320, 180))
     still, fresh = Scene(gl_context, features=features), Scene(gl_context, features=features)
     target = RenderTarget(gl_context, camera.size)
     try:
         pictures = []
-        for time_s in (0.0, 1.0, 2.0, 3.0):  # moving path, stores the tank, then cached
+        # A first frame, the camera still (the tank kept), then cached frames: a new step,
+        # the same step, a new step.
+        for time_s in (0.0, 1.0, 2.0, 2.03, 3.0):
             still.render(target, camera, time_s=time_s)
             pictures.append(target.read_rgb().copy())
-            assert (still._background is not None) == (time_s >= 1.0)
+            assert (still._background.key is not None) == (time_s >= 1.0)
             fresh.invalidate_background()
             fresh._last_key = None  # a first frame: everything drawn
             fresh.render(target, camera, time_s=time_s)
             np.testing.assert_array_equal(pictures[-1], target.read_rgb())
-        assert np.any(pictures[2] != pictures[3])  # the cached frames still move
+        np.testing.assert_array_equal(pictures[2], pictures[3])  # one step, one picture
+        assert np.any(pictures[3] != pictures[4])  # the cached frames still move
     finally:
         target.release()
         still.release()

@@ -21,11 +21,12 @@ from aquarium.render.context import RenderTarget, translucent_writes
 from aquarium.render.features import SceneFeatures
 from aquarium.render.fish_pass import FishPass
 from aquarium.render.marker_pass import MarkerPass
+from aquarium.render.picture_cache import PictureCache
 from aquarium.render.scenery.layout import air_stone_position
 from aquarium.render.scenery.scenery_pass import SceneryPass
 from aquarium.render.tank_pass import TankPass
 from aquarium.render.uniforms import FRAME
-from aquarium.render.water.caustics import FLOOR_STRENGTH, caustic_uniforms
+from aquarium.render.water.caustics import FLOOR_STRENGTH, caustic_step, caustic_uniforms
 from aquarium.render.water.water_layer import WaterLayer
 from aquarium.tank import DEFAULT_TANK, Tank
 
@@ -92,7 +93,10 @@ class Scene:
         self.time_s = 0.0  # the clock of the last frame drawn
         # The tank is static: for an unmoved camera its shaded pixels and depth are copied
         # from the last frame's, which on a software rasteriser saves most of a frame (fill).
-        self._background: tuple[bytes, tuple, moderngl.Framebuffer] | None = None
+        # With caustics the floor moves: the background leaves it out, and the floor picture
+        # holds the background with the floor of one caustic step (15 a second).
+        self._background = PictureCache(ctx)
+        self._floor_picture = PictureCache(ctx)
         self._last_key: tuple[bytes, tuple] | None = None  # the camera and target last drawn
 
     def set_options(self, *, fog: bool, glass: bool) -> None:
@@ -124,7 +128,7 @@ class Scene:
             time_s=time_s,
             water_shallow=np.append(lit.shallow_water_colour,
                                     1.0 if self.features.shafts else 0.0),
-            **caustic_uniforms(self.water.caustics.layers, strength),
+            **caustic_uniforms(self.water.caustics.layers, strength, time_s),
             view_projection=camera.view_projection,
             camera=camera.ray_uniform,
             light_direction=np.append(direction / np.linalg.norm(direction), 0.0),
@@ -171,21 +175,27 @@ class Scene:
             fish.prepare(camera, np.zeros((0, 9)), np.zeros(0))
         if self.features.plants:
             self.scenery.set_plant_motion(self.time_s, poses)
-        if cacheable and self._background_matches(key):
-            self.ctx.copy_framebuffer(framebuffer, self._background[2])
-            framebuffer.use()
+        floor_key = ((key[0], caustic_step(self.time_s)), key[1])  # (view, step), shape
+        if cacheable and self._background.holds(key):
+            if not features.caustics:
+                self._background.restore(framebuffer)
+            elif self._floor_picture.holds(floor_key):
+                self._floor_picture.restore(framebuffer)
+            else:
+                self._background.restore(framebuffer)
+                self._draw_floor_picture(framebuffer, camera, floor_key)
             self.ctx.viewport = (0, 0, *camera.size)
             self._draw_moving()
-            self._draw_moving_floor()
         elif cacheable and key == self._last_key:
             # The camera has held still since the last frame: draw the tank alone once more
             # and keep it for the frames that follow.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
             self._draw_static(floor=not features.caustics)
-            self._store_background(framebuffer, key)
+            self._background.store(framebuffer, key)
+            if features.caustics:
+                self._draw_floor_picture(framebuffer, camera, floor_key)
             self._draw_moving()
-            self._draw_moving_floor()
         else:
             # A moving camera (or a target with IDs): what moves first, then the static parts
             # front to back, so pixels behind nearer ones fail the depth test before they
@@ -218,11 +228,14 @@ class Scene:
         if self.features.room:
             self.scenery.draw_room()
 
-    def _draw_moving_floor(self) -> None:
-        """With caustics the floor moves: a still camera's cached tank leaves it out and it is
-        drawn each frame, after what stands on it (the cached depth hides it there)."""
-        if self.features.caustics:
-            self.tank_pass.draw_floor(caustics=True)
+    def _draw_floor_picture(self, framebuffer: moderngl.Framebuffer, camera: Camera,
+                            floor_key: tuple) -> None:
+        """Onto the background (without the floor) in ``framebuffer``: the floor with its
+        caustics, behind what stands on it (the background's depth hides it there); kept as
+        the floor picture until the caustics step on."""
+        self.ctx.viewport = (0, 0, *camera.size)
+        self.tank_pass.draw_floor(caustics=True)
+        self._floor_picture.store(framebuffer, floor_key)
 
     def _draw_moving(self) -> None:
         """What is drawn afresh every frame, opaque: fish bodies and plants."""
@@ -241,40 +254,14 @@ class Scene:
         return camera.view_projection.tobytes() + camera.ray_uniform.tobytes(), (
             framebuffer.size, framebuffer.samples)
 
-    def _background_matches(self, key: tuple[bytes, tuple]) -> bool:
-        return self._background is not None and self._background[:2] == key
-
-    def _store_background(
-        self, framebuffer: moderngl.Framebuffer, key: tuple[bytes, tuple]
-    ) -> None:
-        view, shape = key
-        if self._background is None or self._background[1] != shape:
-            self._release_background()
-            size, samples = shape
-            cache = self.ctx.framebuffer(
-                [self.ctx.renderbuffer(size, 4, samples=samples)],
-                self.ctx.depth_renderbuffer(size, samples=samples),
-            )
-        else:
-            cache = self._background[2]
-        self.ctx.copy_framebuffer(cache, framebuffer)
-        framebuffer.use()
-        self._background = (view, shape, cache)
-
     def invalidate_background(self) -> None:
         """Forget the cached tank image (call when the tank or lighting changes)."""
-        self._release_background()
-
-    def _release_background(self) -> None:
-        if self._background is not None:
-            cache = self._background[2]
-            for attachment in (*cache.color_attachments, cache.depth_attachment):
-                attachment.release()
-            cache.release()
-            self._background = None
+        self._background.forget()
+        self._floor_picture.forget()
 
     def release(self) -> None:
-        self._release_background()
+        self._background.release()
+        self._floor_picture.release()
         self.tank_pass.release()
         self.scenery.release()
         self.fish.release()

@@ -92,7 +92,7 @@ FRAME = UniformBlock(
         ("vec2", "viewport"),
         ("float", "depth_darkening"),  # how much darker the water is at the floor (0..1)
         ("float", "time_s"),  # the scene's clock (s): caustics, shafts, bubbles move with it
-        # caustics.glsl: xyz per layer 1 / tile and drift / tile; a.w strength, b.w gain
+        # caustics.glsl: xyz per layer 1 / tile and its drift so far; a.w strength, b.w gain
         ("vec4", "caustic_a"),
         ("vec4", "caustic_b"),
         # rgb the water's colour just under the surface, lit from above; a how much of it

@@ -25,6 +25,10 @@ TILE_PX = 256
 # ratio of the two tiles is irrational enough that their product does not repeat in the tank.
 LAYER_TILES_M = (0.43, 0.31)
 LAYER_DRIFT_M_S = ((0.021, 0.013), (-0.016, 0.019))
+# The caustics step with the clock at this rate (a step moves them ~1.5 mm): a still camera
+# then redraws the floor 15 times a second, not every frame (Scene), and 15 divides the
+# usual 30 and 60 frames a second evenly.
+STEPS_PER_S = 15.0
 # How much of the light the caustics redistribute on the floor (1: the full pattern).
 FLOOR_STRENGTH = 0.85
 
@@ -92,10 +96,26 @@ class CausticLayers:
         return top * (1 - fy) + bottom * fy
 
 
-def caustic_uniforms(layers: CausticLayers, strength: float) -> dict[str, np.ndarray]:
-    """The frame block's ``caustic_a`` and ``caustic_b`` for ``strength`` (0: off)."""
-    a, b = ((1.0 / tile, drift[0] / tile, drift[1] / tile)
-            for tile, drift in zip(LAYER_TILES_M, LAYER_DRIFT_M_S, strict=True))
+def caustic_step(time_s: float) -> int:
+    """The number of the caustics' step at ``time_s``: they change only when it does."""
+    return int(np.floor(time_s * STEPS_PER_S))
+
+
+def layer_offsets(time_s: float) -> list[np.ndarray]:
+    """(2,) texture offset of each layer at ``time_s``: drifted by the clock in steps of
+    1 / STEPS_PER_S, wrapped into one tile (in float64, so a long session loses no precision
+    in the shader's float32)."""
+    stepped = caustic_step(time_s) / STEPS_PER_S
+    return [np.mod(stepped * np.asarray(drift) / tile, 1.0)
+            for tile, drift in zip(LAYER_TILES_M, LAYER_DRIFT_M_S, strict=True)]
+
+
+def caustic_uniforms(layers: CausticLayers, strength: float,
+                     time_s: float) -> dict[str, np.ndarray]:
+    """The frame block's ``caustic_a`` and ``caustic_b`` at ``time_s`` for ``strength``
+    (0: off)."""
+    a, b = ((1.0 / tile, *offset)
+            for tile, offset in zip(LAYER_TILES_M, layer_offsets(time_s), strict=True))
     return {"caustic_a": np.array([*a, strength]), "caustic_b": np.array([*b, layers.gain])}
 
 
@@ -107,8 +127,8 @@ def layer_coordinates(points: np.ndarray, light_direction: np.ndarray, surface_y
     towards = np.asarray(light_direction, dtype=np.float64)
     rise = (surface_y - points[..., 1]) / max(towards[1], 0.2)
     at = points[..., [0, 2]] + towards[[0, 2]] * rise[..., None]
-    return tuple(at / tile + time_s * np.asarray(drift) / tile
-                 for tile, drift in zip(LAYER_TILES_M, LAYER_DRIFT_M_S, strict=True))
+    return tuple(at / tile + offset
+                 for tile, offset in zip(LAYER_TILES_M, layer_offsets(time_s), strict=True))
 
 
 def caustic_light(layers: CausticLayers, points: np.ndarray, light_direction: np.ndarray,
