@@ -29,7 +29,7 @@ class UiState:
     # scenery the window started with even when it is hidden).
     features: SceneFeatures = field(default_factory=SceneFeatures.minimal)
     panel_in_screenshot: bool = False
-    show_panel: bool = True
+    panel_rect: tuple[float, float, float, float] | None = None  # x0, y0, x1, y1, window px
     message: str = ""  # the last refusal or notice, shown in the panel
     last_screenshot: str = ""
     last_recording: str = ""

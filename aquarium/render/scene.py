@@ -148,12 +148,19 @@ class Scene:
         camera: Camera,
         poses: np.ndarray | None = None,
         lengths: np.ndarray | None = None,
+        visible: tuple[int, int, int, int] | None = None,
         time_s: float = 0.0,
     ) -> None:
         """Clear ``target`` and draw the tank with fish ``poses`` (K, 9) radians of
         ``lengths`` (K,) m (None: the model's length) seen by ``camera`` at ``time_s``, the
         clock what is animated moves by (plants, caustics, shafts, bubbles); one time, one
-        picture."""
+        picture.
+
+        ``visible`` (x, y, width, height in GL pixels, origin bottom left) is the part of the
+        picture anyone will see (a window's opaque panel covers the rest): pixels outside it
+        may be left undrawn. The tank kept for the frames that follow is always whole, so a
+        later frame drawn without ``visible`` (a screenshot) is complete.
+        """
         framebuffer = target.framebuffer if isinstance(target, RenderTarget) else target
         self.time_s = float(time_s)
         self.frame_block.write(self.frame_values(camera, self.time_s))
@@ -185,16 +192,18 @@ class Scene:
                 self._background.restore(framebuffer)
                 self._draw_floor_picture(framebuffer, camera, floor_key)
             self.ctx.viewport = (0, 0, *camera.size)
+            self._clip(framebuffer, visible)
             self._draw_moving()
         elif cacheable and key == self._last_key:
-            # The camera has held still since the last frame: draw the tank alone once more
-            # and keep it for the frames that follow.
+            # The camera has held still since the last frame: draw the tank alone once more,
+            # whole, and keep it for the frames that follow.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
             self._draw_static(floor=not features.caustics)
             self._background.store(framebuffer, key)
             if features.caustics:
                 self._draw_floor_picture(framebuffer, camera, floor_key)
+            self._clip(framebuffer, visible)
             self._draw_moving()
         else:
             # A moving camera (or a target with IDs): what moves first, then the static parts
@@ -202,6 +211,7 @@ class Scene:
             # are shaded.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
+            self._clip(framebuffer, visible)
             self._draw_moving()
             self._draw_static()
         if features.fish_detail or self.water.draws(features):
@@ -214,6 +224,7 @@ class Scene:
                     self._contact_shadows.draw()
                 self.water.draw(features, camera)
         fish.draw_fins()
+        self._clip(framebuffer, None)
         self._last_key = key
 
     def _draw_static(self, floor: bool = True) -> None:
@@ -242,6 +253,12 @@ class Scene:
         self.fish.draw_bodies()
         if self.features.plants:
             self.scenery.draw_plants()
+
+    @staticmethod
+    def _clip(framebuffer: moderngl.Framebuffer, visible: tuple | None) -> None:
+        """Draw only inside ``visible`` (None: everywhere) from now on."""
+        framebuffer.scissor = visible
+        framebuffer.use()  # moderngl applies a framebuffer's scissor box when it is bound
 
     def _clear(self, target: RenderTarget | moderngl.Framebuffer) -> None:
         if isinstance(target, RenderTarget):
