@@ -65,6 +65,6 @@ def test_a_click_on_a_scene_toggle_flips_its_feature(ui_context, monkeypatch, la
     io.add_mouse_button_event(0, False)
     commands = view_frame(ui_context, state)
     assert [c.name for c in commands] == ["scene_features"]
-    expected = {f: True for f in ("scenery", "plants", "room")} | {flag: False}
+    # That feature alone flips; the others, toggled here or not, are left as they were.
+    expected = {f: True for f in SceneFeatures.__dataclass_fields__} | {flag: False}
     assert {f: getattr(state.features, f) for f in expected} == expected
-    assert state.features.caustics  # the others are left as they were
