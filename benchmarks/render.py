@@ -69,7 +69,7 @@ def measure(scene, target, camera, n_fish, length, seconds, repeats, moving=Fals
             if moving:
                 view = dataclasses.replace(camera, yaw=camera.yaw + ORBIT_RAD_PER_FRAME * step)
             start = time.perf_counter()
-            scene.render(target, view, poses, lengths, time=step / FPS)
+            scene.render(target, view, poses, lengths, time_s=step / FPS)
             clock["submit"] += time.perf_counter() - start
             start = time.perf_counter()
             target.read_rgba()

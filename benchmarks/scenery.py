@@ -51,7 +51,7 @@ def run(scene, target, camera, swimmer, seconds, moving, step0) -> tuple[float, 
         view = camera
         if moving:
             view = dataclasses.replace(camera, yaw=camera.yaw + ORBIT_RAD_PER_FRAME * step)
-        scene.render(target, view, swimmer.step(), swimmer.lengths, time=step / FPS)
+        scene.render(target, view, swimmer.step(), swimmer.lengths, time_s=step / FPS)
         target.read_rgba()
         frames += 1
     return (1000 * (time.perf_counter() - start) / frames,

@@ -10,6 +10,7 @@ struct WaterRay {
     float path;       // metres of water between the entry point and p
     bool via_surface; // the ray comes in through the top (the water surface)
     float facing;     // |cos| of the angle between the ray and the entry face's normal
+    float middle_y;   // the height (m) of the middle of the ray's path through the water
 };
 
 WaterRay water_ray(vec3 p) {
@@ -33,6 +34,7 @@ WaterRay water_ray(vec3 p) {
     ray.path = max(dot(p - origin, dir) - enter, 0.0);
     ray.via_surface = tmin.y >= max(tmin.x, tmin.z) && tmin.y > 0.0;
     ray.facing = tmin.y >= max(tmin.x, tmin.z) ? abs(dir.y) : max(abs(dir.x), abs(dir.z));
+    ray.middle_y = p.y - 0.5 * ray.path * dir.y;
     return ray;
 }
 
@@ -43,7 +45,13 @@ WaterRay water_ray(vec3 p) {
 vec4 water_view(vec3 p) {
     WaterRay ray = water_ray(p);
     float transmitted = exp(-water_colour.a * ray.path);
-    vec3 added = water_colour.rgb * (1.0 - transmitted);
+    // Shallow water glows with the light scattered down from the surface: the colour the
+    // water adds shifts towards water_shallow near the top (water_shallow.a: how much; 0
+    // leaves water_colour exactly).
+    float shallow = clamp((ray.middle_y - tank_lower.y) / (tank_upper.y - tank_lower.y), 0.0, 1.0);
+    vec3 scattered = water_colour.rgb
+        + water_shallow.a * shallow * shallow * (water_shallow.rgb - water_colour.rgb);
+    vec3 added = scattered * (1.0 - transmitted);
     if (ray.via_surface) {
         float fresnel = 0.02 + 0.98 * pow(1.0 - ray.facing, 5.0);
         added = added * (1.0 - fresnel) + vec3(0.55, 0.68, 0.72) * fresnel;
@@ -67,17 +75,36 @@ float depth_light(vec3 p) {
     return 1.0 - depth_darkening * depth;
 }
 
+// Hemisphere ambient for unit normal n: the lit surface above, the sand below.
+vec3 ambient_light(vec3 n) {
+    return mix(ambient_bottom.rgb, ambient_top.rgb, 0.5 + 0.5 * n.y);
+}
+
 // Diffuse + hemisphere ambient + a Blinn-Phong highlight for unit normal n and unit vector v
 // towards the camera, before the light's dimming with depth, split into what multiplies the
 // albedo and what adds to it: colour = albedo * multiply + add.
-void light_terms(vec3 n, vec3 v, float specular, float shininess, out vec3 multiply, out vec3 add) {
+// ``caustic`` scales the direct light (diffuse and highlight; caustics.glsl), 1 for none.
+void light_terms_caustic(vec3 n, vec3 v, float specular, float shininess, float caustic,
+                         out vec3 multiply, out vec3 add) {
     vec3 l = light_direction.xyz;
     float diffuse = max(dot(n, l), 0.0);
-    vec3 ambient = mix(ambient_bottom.rgb, ambient_top.rgb, 0.5 + 0.5 * n.y);
+    vec3 ambient = ambient_light(n);
     vec3 h = normalize(l + v);
     float highlight = pow(max(dot(n, h), 0.0), shininess) * step(0.0, dot(n, l));
-    multiply = ambient + diffuse * light_colour.rgb;
-    add = specular * highlight * light_colour.rgb;
+    multiply = ambient + caustic * diffuse * light_colour.rgb;
+    add = caustic * specular * highlight * light_colour.rgb;
+}
+
+void light_terms(vec3 n, vec3 v, float specular, float shininess, out vec3 multiply, out vec3 add) {
+    light_terms_caustic(n, v, specular, shininess, 1.0, multiply, add);
+}
+
+// The share of the diffuse light at unit normal n that comes straight from the light (what
+// caustics modulate), as a fraction of luminance: 0 facing away, below 1 for the ambient.
+float direct_share(vec3 n) {
+    const vec3 luminance = vec3(0.2126, 0.7152, 0.0722);
+    float direct = max(dot(n, light_direction.xyz), 0.0) * dot(light_colour.rgb, luminance);
+    return direct / (direct + dot(ambient_light(n), luminance));
 }
 
 vec3 shade_towards(vec3 n, vec3 v, vec3 albedo, float specular, float shininess) {

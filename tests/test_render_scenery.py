@@ -37,7 +37,7 @@ def draw(scene, camera, features, poses=None, time=0.0) -> np.ndarray:
     scene.set_features(features)
     target = RenderTarget(scene.ctx, camera.size)
     try:
-        scene.render(target, camera, poses, time=time)
+        scene.render(target, camera, poses, time_s=time)
         return target.read_rgb().astype(int)
     finally:
         target.release()

@@ -257,8 +257,15 @@ class AquariumApp:
         self._drawn_poses = poses
         self.scene.render(self.target, camera, poses if len(poses) else None,
                           self.sim.lengths if len(poses) else None, visible=visible,
-                          time=self.sim.frame / self.sim.clock.fps)
+                          time_s=self._draw_time())
         self._draw_markers()
+
+    def _draw_time(self) -> float:
+        """The simulated time (s) of the drawn poses, which the water moves by: it pauses and
+        runs slow or fast with the simulation."""
+        clock = self.sim.clock
+        fraction = 1.0 if clock.paused else clock.fraction
+        return (self.sim.frame - 1 + fraction) / clock.fps
 
     def _update_looks(self) -> None:
         key = (self.sim.roster, self.ui.selected)

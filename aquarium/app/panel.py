@@ -24,7 +24,8 @@ PANEL_WIDTH = 330  # window pixels
 PLOT_HEIGHT = 110
 FISH_SLIDER_MAX = 1000  # the slider's range; more can be typed (ctrl+click)
 # The scene's features the panel toggles: (SceneFeatures field, checkbox label).
-FEATURE_TOGGLES = (("plants", "plants"), ("scenery", "rocks"), ("room", "room"))
+FEATURE_TOGGLES = (("plants", "plants"), ("scenery", "rocks"), ("room", "room"),
+                   ("caustics", "caustics"), ("shafts", "shafts"), ("bubbles", "bubbles"))
 
 
 @dataclass(frozen=True)
@@ -143,7 +144,7 @@ def _view(ui: UiState, camera_mode: str, commands: list[Command]) -> None:
         commands.append(Command("scene_options"))
     features_changed = False
     for number, (flag, label) in enumerate(FEATURE_TOGGLES):
-        if number:
+        if number % 3:  # three to a row: the panel is narrow
             imgui.same_line()
         changed, on = imgui.checkbox(label, getattr(ui.features, flag))
         if changed:

@@ -59,8 +59,9 @@ def render_to_file(
         def frame() -> np.ndarray:
             nonlocal drawn
             poses = motion.step() if motion is not None else None
+            # The water moves by the video's clock: frame n is at n / fps.
             scene.render(target, view, poses, motion.lengths if poses is not None else None,
-                         time=drawn / fps)
+                         time_s=drawn / fps)
             drawn += 1
             image = target.read_rgb()
             check_gl_error(ctx, "render")

@@ -16,13 +16,18 @@ import numpy as np
 from aquarium.body import FishModel
 from aquarium.render.appearance import FishAppearance, fish_appearance
 from aquarium.render.cameras import Camera
-from aquarium.render.context import RenderTarget
+from aquarium.render.contact_shadows import ContactShadowPass
+from aquarium.render.context import RenderTarget, translucent_writes
 from aquarium.render.features import SceneFeatures
 from aquarium.render.fish_pass import FishPass
 from aquarium.render.marker_pass import MarkerPass
+from aquarium.render.picture_cache import PictureCache
+from aquarium.render.scenery.layout import air_stone_position
 from aquarium.render.scenery.scenery_pass import SceneryPass
 from aquarium.render.tank_pass import TankPass
 from aquarium.render.uniforms import FRAME
+from aquarium.render.water.caustics import FLOOR_STRENGTH, caustic_step, caustic_uniforms
+from aquarium.render.water.water_layer import WaterLayer
 from aquarium.tank import DEFAULT_TANK, Tank
 
 
@@ -35,6 +40,9 @@ class Lighting:
     ambient_top: tuple[float, float, float] = (0.30, 0.40, 0.43)
     ambient_bottom: tuple[float, float, float] = (0.20, 0.18, 0.14)
     water_colour: tuple[float, float, float] = (0.08, 0.25, 0.27)
+    # The full scene's water just under the surface, where the light scattered from above
+    # brightens it (drawn with the shafts: the same light).
+    shallow_water_colour: tuple[float, float, float] = (0.12, 0.38, 0.44)
     extinction_per_m: float = 0.9
     depth_darkening: float = 0.35
     background: tuple[float, float, float] = (0.035, 0.04, 0.045)
@@ -51,6 +59,7 @@ class Scene:
     seed : seeds the gravel and the scenery's layout.
     lighting : light and water.
     features : which additions to the bare tank are drawn (default: the minimal scene).
+    air_stone : (3,) m, where the bubbles rise from (default: the scenery's air stone).
     """
 
     def __init__(
@@ -61,6 +70,7 @@ class Scene:
         seed: int = 0,
         lighting: Lighting | None = None,
         features: SceneFeatures | None = None,
+        air_stone: np.ndarray | None = None,
     ):
         self.ctx = ctx
         # GL's defaults, set explicitly: every mesh here is wound counter-clockwise outside.
@@ -74,10 +84,19 @@ class Scene:
         self.tank_pass = TankPass(ctx, tank, seed=seed)
         self.scenery = SceneryPass(ctx, tank, seed=seed)
         self.fish = FishPass(ctx, model if model is not None else FishModel())
+        self.fish.set_detail(self.features.fish_detail)
+        self._contact_shadows: ContactShadowPass | None = None  # built on first use
         self.markers = MarkerPass(ctx)
+        self.water = WaterLayer(
+            ctx, tank, self.lighting.light_direction,
+            air_stone_position(tank) if air_stone is None else air_stone, seed=seed)
+        self.time_s = 0.0  # the clock of the last frame drawn
         # The tank is static: for an unmoved camera its shaded pixels and depth are copied
         # from the last frame's, which on a software rasteriser saves most of a frame (fill).
-        self._background: tuple[bytes, tuple, moderngl.Framebuffer] | None = None
+        # With caustics the floor moves: the background leaves it out, and the floor picture
+        # holds the background with the floor of one caustic step (15 a second).
+        self._background = PictureCache(ctx)
+        self._floor_picture = PictureCache(ctx)
         self._last_key: tuple[bytes, tuple] | None = None  # the camera and target last drawn
 
     def set_options(self, *, fog: bool, glass: bool) -> None:
@@ -90,6 +109,7 @@ class Scene:
     def set_features(self, features: SceneFeatures) -> None:
         """Turn additions to the bare tank on or off (the window's panel toggles)."""
         self.features = features
+        self.fish.set_detail(features.fish_detail)
         self.invalidate_background()
 
     def set_fish_looks(self, n_fish: int, seed: int = 0) -> FishAppearance:
@@ -99,11 +119,16 @@ class Scene:
             self.fish.set_appearance(appearance)
         return appearance
 
-    def frame_values(self, camera: Camera) -> bytes:
-        """The packed frame block for ``camera``."""
+    def frame_values(self, camera: Camera, time_s: float = 0.0) -> bytes:
+        """The packed frame block for ``camera`` at ``time_s`` (s)."""
         lit = self.lighting
         direction = np.asarray(lit.light_direction, dtype=np.float64)
+        strength = FLOOR_STRENGTH if self.features.caustics else 0.0
         return FRAME.pack(
+            time_s=time_s,
+            water_shallow=np.append(lit.shallow_water_colour,
+                                    1.0 if self.features.shafts else 0.0),
+            **caustic_uniforms(self.water.caustics.layers, strength, time_s),
             view_projection=camera.view_projection,
             camera=camera.ray_uniform,
             light_direction=np.append(direction / np.linalg.norm(direction), 0.0),
@@ -124,11 +149,12 @@ class Scene:
         poses: np.ndarray | None = None,
         lengths: np.ndarray | None = None,
         visible: tuple[int, int, int, int] | None = None,
-        time: float = 0.0,
+        time_s: float = 0.0,
     ) -> None:
         """Clear ``target`` and draw the tank with fish ``poses`` (K, 9) radians of
-        ``lengths`` (K,) m (None: the model's length) seen by ``camera``; ``time`` (s) moves
-        what is animated (the plants).
+        ``lengths`` (K,) m (None: the model's length) seen by ``camera`` at ``time_s``, the
+        clock what is animated moves by (plants, caustics, shafts, bubbles); one time, one
+        picture.
 
         ``visible`` (x, y, width, height in GL pixels, origin bottom left) is the part of the
         picture anyone will see (a window's opaque panel covers the rest): pixels outside it
@@ -136,8 +162,11 @@ class Scene:
         later frame drawn without ``visible`` (a screenshot) is complete.
         """
         framebuffer = target.framebuffer if isinstance(target, RenderTarget) else target
-        self.frame_block.write(self.frame_values(camera))
+        self.time_s = float(time_s)
+        self.frame_block.write(self.frame_values(camera, self.time_s))
         self.frame_block.bind_to_uniform_block(FRAME.binding)
+        features = self.features
+        self.water.use_textures(features)
         # A blit would also write the integer ID attachment, which GL forbids from a colour
         # source, so targets with IDs always draw the tank.
         # (A window's default framebuffer lists no attachments; it has one colour buffer.)
@@ -152,10 +181,16 @@ class Scene:
         else:
             fish.prepare(camera, np.zeros((0, 9)), np.zeros(0))
         if self.features.plants:
-            self.scenery.set_plant_motion(time, poses)
-        if cacheable and self._background_matches(key):
-            self.ctx.copy_framebuffer(framebuffer, self._background[2])
-            framebuffer.use()
+            self.scenery.set_plant_motion(self.time_s, poses)
+        floor_key = ((key[0], caustic_step(self.time_s)), key[1])  # (view, step), shape
+        if cacheable and self._background.holds(key):
+            if not features.caustics:
+                self._background.restore(framebuffer)
+            elif self._floor_picture.holds(floor_key):
+                self._floor_picture.restore(framebuffer)
+            else:
+                self._background.restore(framebuffer)
+                self._draw_floor_picture(framebuffer, camera, floor_key)
             self.ctx.viewport = (0, 0, *camera.size)
             self._clip(framebuffer, visible)
             self._draw_moving()
@@ -164,8 +199,10 @@ class Scene:
             # whole, and keep it for the frames that follow.
             self._clear(target)
             self.ctx.viewport = (0, 0, *camera.size)
-            self._draw_static()
-            self._store_background(framebuffer, key)
+            self._draw_static(floor=not features.caustics)
+            self._background.store(framebuffer, key)
+            if features.caustics:
+                self._draw_floor_picture(framebuffer, camera, floor_key)
             self._clip(framebuffer, visible)
             self._draw_moving()
         else:
@@ -177,17 +214,39 @@ class Scene:
             self._clip(framebuffer, visible)
             self._draw_moving()
             self._draw_static()
+        if features.fish_detail or self.water.draws(features):
+            # One block for all of them: on llvmpipe every change of the target's write masks
+            # rebinds it and flushes the work queued so far (~0.5 ms a pass measured).
+            with translucent_writes(self.ctx.fbo, ids=False):
+                if features.fish_detail:
+                    if self._contact_shadows is None:
+                        self._contact_shadows = ContactShadowPass(self.ctx, fish)
+                    self._contact_shadows.draw()
+                self.water.draw(features, camera)
         fish.draw_fins()
         self._clip(framebuffer, None)
         self._last_key = key
 
-    def _draw_static(self) -> None:
-        """What the background cache holds: the scenery, the tank, the room."""
+    def _draw_static(self, floor: bool = True) -> None:
+        """What the background cache holds: the scenery, the tank (without its ``floor``
+        when that moves), the room."""
         if self.features.scenery:
             self.scenery.draw_static()
-        self.tank_pass.draw_opaque()
+        if floor:
+            self.tank_pass.draw_opaque(caustics=self.features.caustics)
+        else:
+            self.tank_pass.draw_walls()
         if self.features.room:
             self.scenery.draw_room()
+
+    def _draw_floor_picture(self, framebuffer: moderngl.Framebuffer, camera: Camera,
+                            floor_key: tuple) -> None:
+        """Onto the background (without the floor) in ``framebuffer``: the floor with its
+        caustics, behind what stands on it (the background's depth hides it there); kept as
+        the floor picture until the caustics step on."""
+        self.ctx.viewport = (0, 0, *camera.size)
+        self.tank_pass.draw_floor(caustics=True)
+        self._floor_picture.store(framebuffer, floor_key)
 
     def _draw_moving(self) -> None:
         """What is drawn afresh every frame, opaque: fish bodies and plants."""
@@ -212,42 +271,19 @@ class Scene:
         return camera.view_projection.tobytes() + camera.ray_uniform.tobytes(), (
             framebuffer.size, framebuffer.samples)
 
-    def _background_matches(self, key: tuple[bytes, tuple]) -> bool:
-        return self._background is not None and self._background[:2] == key
-
-    def _store_background(
-        self, framebuffer: moderngl.Framebuffer, key: tuple[bytes, tuple]
-    ) -> None:
-        view, shape = key
-        if self._background is None or self._background[1] != shape:
-            self._release_background()
-            size, samples = shape
-            cache = self.ctx.framebuffer(
-                [self.ctx.renderbuffer(size, 4, samples=samples)],
-                self.ctx.depth_renderbuffer(size, samples=samples),
-            )
-        else:
-            cache = self._background[2]
-        self.ctx.copy_framebuffer(cache, framebuffer)
-        framebuffer.use()
-        self._background = (view, shape, cache)
-
     def invalidate_background(self) -> None:
         """Forget the cached tank image (call when the tank or lighting changes)."""
-        self._release_background()
-
-    def _release_background(self) -> None:
-        if self._background is not None:
-            cache = self._background[2]
-            for attachment in (*cache.color_attachments, cache.depth_attachment):
-                attachment.release()
-            cache.release()
-            self._background = None
+        self._background.forget()
+        self._floor_picture.forget()
 
     def release(self) -> None:
-        self._release_background()
+        self._background.release()
+        self._floor_picture.release()
         self.tank_pass.release()
         self.scenery.release()
         self.fish.release()
         self.markers.release()
+        self.water.release()
+        if self._contact_shadows is not None:
+            self._contact_shadows.release()
         self.frame_block.release()

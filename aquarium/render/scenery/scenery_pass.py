@@ -25,6 +25,7 @@ from aquarium.render.scenery.meshes import Mesh, leaf_template, scenery_mesh
 from aquarium.render.scenery.room import room_mesh
 from aquarium.render.shaders import create_program
 from aquarium.render.uniforms import FRAME
+from aquarium.render.water.caustics import CausticsTexture
 from aquarium.tank import Tank
 
 LEAF = "in_leaf"  # vec2 per vertex: along, across
@@ -79,6 +80,7 @@ class SceneryPass:
                                      attributes=(LEAF, *LEAF_INSTANCE))
         for program in (self.static, self.room, self.plants):
             FRAME.bind(program)
+            CausticsTexture.bind(program)
         self._objects: list = []
         self._counts: dict[int, int] = {}
         self._static = self._mesh_vao(self.static, scenery_mesh(self.layout),
