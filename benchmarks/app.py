@@ -6,7 +6,8 @@ with a still camera and with the camera orbiting every frame, for 10, 100 and 10
 from the packaged library. The frame-time breakdown (scheduler, upload, draw, UI, present) is
 measured in a second pass that waits for the GL after each stage (``profile``), so its stages
 are true; the rates come from the pass without waiting. Under Xvfb the swap interval does not
-cap the rate (docs/GL-NOTES.md), so these are uncapped frame times.
+cap the rate (docs/GL-NOTES.md), so these are uncapped frame times. ``--scene`` picks the full
+aquarium (the default, what ``aquarium app`` opens) or the bare tank.
 """
 
 from __future__ import annotations
@@ -47,15 +48,16 @@ def display():
         server.wait()
 
 
-def measure(n_fish, length, orbit, seconds, repeats, profile=False):
+def measure(n_fish, length, orbit, seconds, repeats, profile=False, scene="full"):
     """Best and median fps over ``repeats`` runs of ``seconds``, and the mean stage times."""
     from aquarium.app.aquarium_app import AppOptions, AquariumApp
     from aquarium.motion.synthetic_library import DEFAULT_LIBRARY_ASSET, read_default_library
+    from aquarium.render.features import scene_features
 
     options = AppOptions(library=read_default_library(), library_path=DEFAULT_LIBRARY_ASSET,
                          fish=n_fish, size=SIZE, fish_length=length, seed=0,
                          orbit_per_frame=ORBIT_RAD_PER_FRAME if orbit else 0.0,
-                         profile=profile)
+                         profile=profile, features=scene_features(scene))
     app = AquariumApp(options, title="Aquarium benchmark")
     try:
         rates, stages = [], []
@@ -91,16 +93,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=2.0)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--scene", choices=("full", "minimal"), default="full",
+                        help="the scene drawn (default full, as `aquarium app` opens)")
     args = parser.parse_args()
     with display():
-        still = {name: measure(n, length, False, args.seconds, args.repeats)
+        still = {name: measure(n, length, False, args.seconds, args.repeats, scene=args.scene)
                  for name, (n, length) in CASES.items()}
-        orbit = {name: measure(n, length, True, args.seconds, args.repeats)
+        orbit = {name: measure(n, length, True, args.seconds, args.repeats, scene=args.scene)
                  for name, (n, length) in CASES.items()}
-        breakdown = measure(100, None, False, args.seconds, 1, profile=True)
+        breakdown = measure(100, None, False, args.seconds, 1, profile=True, scene=args.scene)
     print(json.dumps({
         "benchmark": "app",
         "size": list(SIZE),
+        "scene": args.scene,
         "fps": {name: r["best"] for name, r in still.items()},
         "fps_orbit": {name: r["best"] for name, r in orbit.items()},
         "fps_median": {name: r["median"] for name, r in still.items()},
