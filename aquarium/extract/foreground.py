@@ -186,11 +186,25 @@ def smoothed(distance: np.ndarray) -> np.ndarray:
     return cv2.GaussianBlur(distance, (5, 5), SMOOTHING_SIGMA)
 
 
+def exact_distance(image: np.ndarray) -> np.ndarray:
+    """(h, w) float32: the Euclidean distance (pixels) from each nonzero pixel of ``image``
+    (h, w) uint8 to the nearest zero pixel's centre (0 on zero pixels), exact and the same on
+    every call.
+
+    OpenCV's DIST_MASK_PRECISE is the exact transform up to float rounding, but that rounding
+    differs from call to call (by up to 4e-6 px on half of the calls), and the tracker carries
+    such a difference into visibly different poses. Squared distances between pixel centres
+    are integers, so rounding the square recovers the exact value whatever the rounding was.
+    """
+    distance = cv2.distanceTransform(image, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+    return np.sqrt(np.rint(distance * distance))
+
+
 def signed_distance(mask: np.ndarray) -> np.ndarray:
     """(h, w) float32: distance (pixels) from each pixel centre to the mask's boundary,
     positive outside, negative inside, about zero on the boundary."""
-    outside = cv2.distanceTransform(1 - mask, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-    inside = cv2.distanceTransform(mask, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+    outside = exact_distance(1 - mask)
+    inside = exact_distance(mask)
     return np.where(mask > 0, 0.5 - inside, outside - 0.5).astype(np.float32)
 
 
@@ -204,4 +218,4 @@ def edge_distance(image: np.ndarray, mask: np.ndarray, threshold: int) -> np.nda
     edges = edges * band
     if not edges.any():
         return np.full(mask.shape, FAR, np.float32)
-    return cv2.distanceTransform((edges == 0).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+    return exact_distance((edges == 0).astype(np.uint8))

@@ -13,6 +13,7 @@ import scipy.sparse
 import scipy.sparse.csgraph
 
 from aquarium.body.skeleton import JOINT_STATIONS
+from aquarium.extract.foreground import exact_distance
 from aquarium.pose import wrap_angle
 from aquarium.views import OrthoView
 
@@ -112,7 +113,7 @@ def arc_length(path: np.ndarray) -> np.ndarray:
 def widths_along(mask: np.ndarray, path: np.ndarray) -> np.ndarray:
     """The blob's full width (M,) pixels at each path point: twice the distance from it to
     the nearest background pixel's centre, less that pixel (a 1-pixel line is 1 wide)."""
-    inside = cv2.distanceTransform(mask, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+    inside = exact_distance(mask)
     h, w = mask.shape
     cols = np.clip(path[:, 0].astype(int), 0, w - 1)
     rows = np.clip(path[:, 1].astype(int), 0, h - 1)
