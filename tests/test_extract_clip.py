@@ -36,10 +36,7 @@ def clip(tmp_path_factory) -> dict:
 @pytest.fixture(scope="module")
 def gliding_clip(tmp_path_factory) -> dict:
     """The same crossing with 10 straight frames at each end: `--library` needs glides of 4
-    frames whose fitted bends all stay within the 4 degrees of a basic posture, and fits of
-    one video differ by up to a few degrees from run to run (the extractor is not yet
-    bit-reproducible: differences start in the last bits and the tracker carries them along),
-    so the glides leave room."""
+    frames whose fitted bends all stay within the 4 degrees of a basic posture."""
     folder = tmp_path_factory.mktemp("gliding")
     return clips.write_clip(folder, clips.swim_poses(N_FRAMES, glide=10), clips.model())
 
@@ -68,6 +65,15 @@ def test_fit_follows_the_drawn_poses(fitted, clip):
     # Bends: a mid link is L/7 = 13 px long, so 10° moves its end 2.2 px, the fins' reach.
     assert np.all(np.degrees(rmse[5:]) < 10.0)
     assert np.all(fitted.scores < 0.45)
+
+
+def test_the_same_input_gives_the_same_poses(clip, fitted):
+    # Bit for bit: a fit's last bits, once they differed, grew through the tracker into
+    # differences of degrees within 30 frames.
+    again = extract_poses(clip["top"], clip["side"], read_calibration(clip["calib"]))
+    np.testing.assert_array_equal(again.frames, fitted.frames)
+    np.testing.assert_array_equal(again.poses, fitted.poses)
+    assert again.shape == fitted.shape
 
 
 def test_grid_method_runs_the_paper_search(clip):

@@ -7,7 +7,9 @@
  "peduncle_height": 0.36}
 ```
 
-Lengths in metres, stations and peduncle sizes as fractions (see :class:`FishShape`).
+Lengths in metres, stations and peduncle sizes as fractions (see :class:`FishShape`);
+``snout_width`` and ``snout_height`` may be absent (files written before they existed): the
+round snout, 0.5.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from aquarium.fileio import atomic_text, read_json
 FORMAT = "aquarium-shape"
 VERSION = 1
 FIELDS = tuple(asdict(FishShape()).keys())
+OPTIONAL = {"snout_width": 0.5, "snout_height": 0.5}
 
 
 def shape_document(shape: FishShape) -> dict:
@@ -44,7 +47,7 @@ def shape_from_document(doc, where: str) -> FishShape:
         )
     values = {}
     for name in FIELDS:
-        value = doc.get(name)
+        value = doc.get(name, OPTIONAL.get(name))
         if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(
             value
         ):

@@ -30,6 +30,7 @@ MIN_AREA = 12  # pixels, before the fish's area is known
 EDGE_BAND = 5  # Canny edges count only within this many pixels of the blob (others are scenery)
 FAR = 1e3  # distance (pixels) reported where an image has no edge at all
 SMOOTHING_SIGMA = 1.0  # pixels, the blur of the distance images the fit samples
+PEAK_RADIUS = 3  # pixels: an edge's full contrast is reached this far inside it (blur ~1 px)
 
 
 def median_background(frames: np.ndarray) -> np.ndarray:
@@ -168,6 +169,7 @@ def find_fish(
     mask[iy0 - y0 : iy1 - y0, ix0 - x0 : ix1 - x0] = (
         labels[iy0 - wy0 : iy1 - wy0, ix0 - wx0 : ix1 - wx0] == chosen
     )
+    mask = half_contrast(contrast(frame[y0:y1, x0:x1], background[y0:y1, x0:x1], dark), mask)
     return Observation(
         box=box,
         mask=mask,
@@ -176,6 +178,32 @@ def find_fish(
         area=area,
         centroid=centres[order[0]],
     )
+
+
+def half_contrast(diff: np.ndarray, blob: np.ndarray) -> np.ndarray:
+    """The fish's silhouette (h, w) uint8 0/1 within its thresholded ``blob`` (h, w) 0/1: the
+    pixels whose contrast ``diff`` (h, w) uint8 reaches half the strongest contrast near them
+    (within :data:`PEAK_RADIUS` px), closed within the blob, the largest such region with its
+    holes filled.
+
+    The threshold that finds the blob sits far below a fish's contrast, so the blob also holds
+    the skirt that optical blur spreads round the fish (on ground truth 1.1 to 1.7 px beyond
+    the true outline, more on the darker side, less at the pointed snout). The half-level of
+    an edge is where the edge itself is (where Canny finds it, too); taken against the local
+    peak it also holds for a faint tail. Where a faint part meets a much darker one, its first
+    pixels fall below the darker part's half-level: the closing bridges that gap (it adds no
+    skirt along a straight or convex edge)."""
+    size = 2 * PEAK_RADIUS + 1
+    disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (size, size))
+    peak = cv2.dilate(diff * blob, disc)
+    strong = ((blob > 0) & (2 * diff.astype(np.int16) >= peak)).astype(np.uint8)
+    strong = cv2.morphologyEx(strong, cv2.MORPH_CLOSE, disc) & blob
+    contours, _ = cv2.findContours(strong, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    out = np.zeros_like(blob)
+    if contours:
+        largest = max(contours, key=cv2.contourArea)
+        cv2.drawContours(out, [largest], -1, 1, thickness=cv2.FILLED)
+    return out
 
 
 def smoothed(distance: np.ndarray) -> np.ndarray:

@@ -18,6 +18,7 @@ from aquarium.pose import wrap_angle
 from aquarium.views import OrthoView
 
 SMOOTHING_PX = 5  # moving-average window along the skeleton path (pixels of path)
+CROSS_STEP = 0.25  # pixels between samples across the path when measuring widths
 HEAD_SHARE = 0.35  # the fraction of the midline at each end whose widths are compared
 # A head this much wider (log ratio) than the tail end, or a move of this fraction of the body
 # length along the axis, counts as one full vote for that end.
@@ -111,13 +112,33 @@ def arc_length(path: np.ndarray) -> np.ndarray:
 
 
 def widths_along(mask: np.ndarray, path: np.ndarray) -> np.ndarray:
-    """The blob's full width (M,) pixels at each path point: twice the distance from it to
-    the nearest background pixel's centre, less that pixel (a 1-pixel line is 1 wide)."""
-    inside = exact_distance(mask)
+    """The blob's full width (M,) pixels at each point of ``path`` (M, 2): the length of the
+    mask's run across the path (along its normal, sampled every :data:`CROSS_STEP` px), so a
+    line n pixels across is n wide whether the path runs through a pixel's centre or between
+    two (a distance transform alone reads a line 2 pixels wide as 1 or 3, and a fin line is
+    told from the peduncle by its width); at most twice the distance from the point's pixel
+    to the nearest background pixel, so a fin the run crosses into (a pectoral) does not
+    count."""
+    if len(path) < 2:
+        return np.zeros(len(path))
+    tangent = np.gradient(path, axis=0)
+    tangent /= np.maximum(np.linalg.norm(tangent, axis=1, keepdims=True), 1e-12)
+    normal = np.stack([-tangent[:, 1], tangent[:, 0]], axis=1)
     h, w = mask.shape
+    steps = np.arange(0.5 * CROSS_STEP, float(np.hypot(h, w)) / 2, CROSS_STEP)
+    width = np.zeros(len(path))
+    for sign in (1.0, -1.0):
+        points = path[:, None, :] + sign * steps[None, :, None] * normal[:, None, :]
+        cols, rows = np.floor(points).astype(int).transpose(2, 0, 1)
+        inside = (cols >= 0) & (cols < w) & (rows >= 0) & (rows < h)
+        inside[inside] = mask[rows[inside], cols[inside]] > 0
+        out = ~inside
+        first_out = np.where(out.any(axis=1), out.argmax(axis=1), len(steps))
+        width += first_out * CROSS_STEP
+    inside = exact_distance(mask)
     cols = np.clip(path[:, 0].astype(int), 0, w - 1)
     rows = np.clip(path[:, 1].astype(int), 0, h - 1)
-    return np.maximum(2.0 * inside[rows, cols] - 1.0, 0.0)
+    return np.minimum(width, 2.0 * inside[rows, cols])
 
 
 def head_vote(path: np.ndarray, widths: np.ndarray, motion: np.ndarray | None = None) -> float:

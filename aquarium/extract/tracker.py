@@ -190,6 +190,24 @@ class _Fitter:
 
             self.set_shape(bodyfit.refine_size(self.shape, size, cost))
 
+    def calibrate_height(self, start: np.ndarray, views: list[ViewData]) -> None:
+        """The height profile read off the side blob along the pose (9,) fitted from
+        ``start``, where the fish shows its side (else the shape stays as it is): the default
+        carp profile slides a zebrafish's pointed head backwards to fit it (on ground truth
+        G 1 % L behind the truth)."""
+        if len(views) < 2:
+            return
+        pose, _ = self.fit(start, views)
+        obs = views[1].observation
+        stations, heights = bodyfit.heights_along(
+            obs.mask, obs.box, self.side.view, pose, self.shape.length
+        )
+        shape = bodyfit.calibrate_height(
+            self.shape, stations, heights, self.side.view.pixels_per_metre
+        )
+        if shape is not None:
+            self.set_shape(shape)
+
     @property
     def length_px(self) -> float:
         return self.shape.length * self.top.view.pixels_per_metre
@@ -491,6 +509,7 @@ class _Track:
         gy = fitter.side_height(obs_side)
         if not self.frames:
             fitter.refine_shape(fitter.candidates(path, gy)[0], views)
+            fitter.calibrate_height(fitter.candidates(path, gy)[0], views)
         head_first, tail_first = fitter.candidates(path, gy)
         if (
             abs(vote) < CONFIDENT_VOTE
