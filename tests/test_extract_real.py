@@ -17,6 +17,8 @@ import numpy as np
 import pytest
 
 from aquarium.extract import extract_poses, read_calibration
+from aquarium.extract.tracker import AT_LIMIT
+from aquarium.pose import A0
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT.parent / "shared" / "data" / "zebrapheno3d"
@@ -47,13 +49,17 @@ def test_real_pair_end_to_end():
     calib = read_calibration(CALIB)
     found = extract_poses(DATA / "well_G2_downsample.mp4", DATA / "well_G1_downsample.mp4",
                           calib, frames=FRAMES)
-    # The larva rests against the walls and its tail is faint; most frames still fit.
-    assert len(found.frames) >= 0.7 * FRAMES
+    # The larva rests against the walls, where its blob merges with a wall's shadow, and its
+    # tail is faint: a fit that folds the model to its bend limit is lost, not recorded
+    # (22 of these 60 frames), and the rest fit.
+    assert len(found.frames) >= 0.5 * FRAMES
+    assert set(found.lost_reasons) <= {AT_LIMIT, "two blobs", "touches the edge"}
     # Larvae of this age are about 4 mm long; the faint tip of the tail may go uncounted.
     assert 2.5e-3 < found.shape.length < 5e-3
-    # G inside the well, give or take the calibration's half a millimetre, but for the few
-    # frames where a fit against the wall slips onto the wall's image (0 to 5 of 54 in
-    # repeated runs: the fit's last bits differ between runs and the tracker amplifies them).
+    # Glides between bursts read nearly straight: half the frames' largest bend under 20°
+    # (the 60° limit is where a fit folds the model into a blob it does not match).
+    assert np.median(np.degrees(np.abs(found.poses[:, A0:])).max(axis=1)) < 20.0
+    # G inside the well, give or take the calibration's half a millimetre.
     assert np.mean(calib.tank.contains(found.poses[:, :3], margin=-0.5e-3)) >= 0.85
     # G on the fish: near the midline DeepLabCut's keypoints draw (when it is confident), within
     # the trunk's width (~0.4 mm, 16 px) for most frames.

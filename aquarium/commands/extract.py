@@ -96,16 +96,7 @@ def run(args: argparse.Namespace) -> int:
     library = None
     if args.library:
         # Segmented before anything is written: a track with no segment writes nothing.
-        first, last = int(extraction.frames[0]), int(extraction.frames[-1])
-        provenance = {"top": top.name, "first_frame": first, "last_frame": last,
-                      "method": extraction.method}
-        if side is not None:
-            provenance["side"] = side.name
-        track = PoseTrack(poses=extraction.poses, time_s=extraction.frames / extraction.fps,
-                          frame=extraction.frames)
-        library = segment_track(track, str(args.out), SegmentationRules(),
-                                body_length_m=extraction.shape.length)
-        library.shape, library.provenance = extraction.shape, provenance
+        library = segment_extraction(extraction, top, side, str(args.out))
     scores = np.array([f"{s:.4f}" for s in extraction.scores])
     write_poses(args.out, extraction.poses, fps=extraction.fps, frame=extraction.frames,
                 extra={"score": scores})
@@ -116,6 +107,24 @@ def run(args: argparse.Namespace) -> int:
         write_overlay(args.overlay, top, side, calibration, extraction, args.start)
     print(summary(extraction, seconds))
     return 0
+
+
+def segment_extraction(extraction, top: Path, side: Path | None, source: str):
+    """The segment library (paper 4.1) of an :class:`~aquarium.extract.Extraction`, carrying
+    the filmed body and its provenance (the videos' names, the fitted frame range, the
+    method); ``source`` names the track in the segments' provenance. A track with no
+    segment raises one-line :class:`AquariumError` (segment_track's)."""
+    first, last = int(extraction.frames[0]), int(extraction.frames[-1])
+    provenance = {"top": top.name, "first_frame": first, "last_frame": last,
+                  "method": extraction.method}
+    if side is not None:
+        provenance["side"] = side.name
+    track = PoseTrack(poses=extraction.poses, time_s=extraction.frames / extraction.fps,
+                      frame=extraction.frames)
+    library = segment_track(track, source, SegmentationRules(),
+                            body_length_m=extraction.shape.length)
+    library.shape, library.provenance = extraction.shape, provenance
+    return library
 
 
 def summary(extraction, seconds: float) -> str:

@@ -19,9 +19,12 @@ ROBUST_SCALE_PX = 1.0  # residuals beyond about a pixel count linearly (fins, ma
 STEP = 0.05  # forward-difference step in scaled units (about a twentieth of a pixel)
 MAX_EVALUATIONS = 25
 FTOL = 1e-4  # relative cost change that ends the fit
-# Residual pixels per radian of bend (see refine_pose): a 10° bend costs under a pixel, so a
-# seen bend is kept; on ground truth bends RMSE 5.2° -> 2.2° (15 px/rad: 1.5°, but more bias).
-BEND_PRIOR_PX_PER_RAD = 5.0
+# Residual pixels per radian of bend (see refine_pose): a 10° bend costs 5 px, against some
+# 100 outline residuals of about a pixel each, so a seen bend is kept. On ground truth bends
+# RMSE 1.4° at 5 px/rad, 0.9° at 15, 1.2° at 30; on the real larva (a head-heavy body the
+# model's profile fits poorly, a faint tail) the share of frames with a bend at the limit
+# 24 % at 5, 11 % at 30, and the median largest bend 43° and 16°.
+BEND_PRIOR_PX_PER_RAD = 30.0
 PITCH_LIMIT = 1.3  # radians: pitch within ±75°
 BEND_LIMIT = 1.05  # radians: each bend within ±60° (a C-start folds ~150° over four joints)
 
@@ -91,3 +94,6 @@ HORIZONTAL = np.zeros(9, dtype=bool)
 HORIZONTAL[[GX, GZ, 3]] = True
 HORIZONTAL[A0:] = True
 ALL = np.ones(9, dtype=bool)
+# Everything but the bends: where the top view has fixed the body's shape.
+RIGID = np.ones(9, dtype=bool)
+RIGID[A0:] = False

@@ -37,7 +37,14 @@ from aquarium.extract.foreground import (
     noise_threshold,
 )
 from aquarium.extract.grid import grid_search
-from aquarium.extract.refine import ALL, HORIZONTAL, refine_pose, robust_cost
+from aquarium.extract.refine import (
+    ALL,
+    BEND_LIMIT,
+    HORIZONTAL,
+    RIGID,
+    refine_pose,
+    robust_cost,
+)
 from aquarium.extract.video import VideoReader
 from aquarium.pose import A0, GY, RY, RZ, wrap_angle
 from aquarium.views import OrthoView
@@ -56,6 +63,8 @@ FLIP_TOLERANCE = 0.1  # a turned-round fit may score this much worse and still b
 # ... and more so when the width vote asks for it: a body calibrated on a larva (big head,
 # faint tail) overlaps nearly as well either way round.
 HEAD_END_TOLERANCE = 0.3
+TWO_STAGE = True
+CALIBRATION_PERCENTILE = 75  # of the calibration candidates' body lengths (calibration_pair)
 
 
 @dataclass
@@ -227,6 +236,10 @@ class _Fitter:
                 self.outline, start, views[0], views[1] if len(views) > 1 else None,
                 self.shape.length,
             )
+        elif len(views) > 1 and TWO_STAGE:
+            ppm = self.top.view.pixels_per_metre
+            pose = refine_pose(self.outline, start, views[:1], self.shape.length, HORIZONTAL, ppm)
+            pose = refine_pose(self.outline, pose, views, self.shape.length, RIGID, ppm)
         else:
             pose = refine_pose(
                 self.outline, start, views, self.shape.length, self.free,
@@ -234,6 +247,40 @@ class _Fitter:
             )
         pose[RY] = wrap_angle(pose[RY])
         return pose, score(self.outline, pose, views, self.shape.length)
+
+    def observe_pair(
+        self, image_top: np.ndarray, image_side: np.ndarray | None, area: float | None = None
+    ) -> tuple[Observation, Observation | None] | Lost:
+        """The fish in the whole top frame and, when there is a side view, the side blob at
+        its column (one fish); or why it is not there."""
+        obs_top = self.top.observe(image_top, area=area)
+        if isinstance(obs_top, Lost) or image_side is None:
+            return obs_top if isinstance(obs_top, Lost) else (obs_top, None)
+        matrix, offset = self.top.view.affine
+        x = (obs_top.centroid[0] - offset[0]) / matrix[0, 0]
+        near = self.side.view.project(np.array([x, self.mid_height, 0.0]))
+        obs_side = self.side.observe(image_side, near)
+        return obs_side if isinstance(obs_side, Lost) else (obs_top, obs_side)
+
+    def calibrate(self, obs_top: Observation, obs_side: Observation | None) -> None:
+        """The body (length, width profile, height; then refined by fitting) from one frame
+        pair's blobs, the head at the top blob's wider end."""
+        path, widths = self.midline_of(obs_top)
+        if midline.head_vote(path, widths) < 0:
+            path, widths = path[::-1], widths[::-1]
+        side_thickness = None
+        if obs_side is not None:
+            side_thickness = bodyfit.column_thickness(obs_side.mask)
+        self.set_shape(
+            bodyfit.calibrate_shape(
+                midline.arc_length(path), widths, self.top.view.pixels_per_metre,
+                side_thickness, None if self.side is None else self.side.view.pixels_per_metre,
+            )
+        )
+        views = self.views(obs_top, obs_side)
+        start = self.candidates(path, self.side_height(obs_side))[0]
+        self.refine_shape(start, views)
+        self.calibrate_height(start, views)
 
     def midline_of(self, obs: Observation) -> tuple[np.ndarray, np.ndarray]:
         """The blob's skeleton path (M, 2) in frame pixels and its widths (M,)."""
@@ -255,6 +302,16 @@ class _Fitter:
             midline.pose_from_midline(world, self.shape.length, gy),
             midline.pose_from_midline(world[::-1], self.shape.length, gy),
         ]
+
+
+AT_LIMIT = "no pose within the bend limits"
+
+
+def at_bend_limit(pose: np.ndarray) -> bool:
+    """Whether a fitted pose (9,) has a bend at :data:`BEND_LIMIT` (within 0.5°): the fit
+    folded the model as far as it goes, so the blob is not this fish alone (a wall's shadow
+    merged with it) or the body does not fit it; such a frame is lost, not recorded."""
+    return bool(np.any(np.abs(pose[A0:]) >= BEND_LIMIT - np.radians(0.5)))
 
 
 def flip_pose(pose: np.ndarray, length: float) -> np.ndarray:
@@ -321,15 +378,19 @@ def extract_poses(
     if start >= total:
         raise AquariumError(f"--start {start}: the video has {total} frames")
     count = total - start if frames is None else min(frames, total - start)
+    samples = []
     for v, given in zip(views, (background_top, background_side), strict=False):
+        # From the whole video: over a short range a slow fish would stay in the median.
+        samples.append(v.reader.sample(0, total, BACKGROUND_SAMPLES))
         if given is not None:
             v.background = read_background(given, v.reader.size)
         else:
-            # From the whole video: over a short range a slow fish would stay in the median.
-            v.background = median_background(v.reader.sample(0, total, BACKGROUND_SAMPLES))
+            v.background = median_background(samples[-1])
     streams = [v.reader.frames(start, count) for v in views]
     fitter = _Fitter(top_view, side_view, method, calibration.tank.height)
-    state = _Track(fitter)
+    n = min(len(x) for x in samples)
+    state = _Track(fitter, [(samples[0][k], samples[1][k] if side_view else None)
+                            for k in range(n)])
     for i, pair in enumerate(zip(*streams, strict=False)):
         if i == 0:
             for v, frame in zip(views, pair, strict=False):
@@ -371,8 +432,9 @@ def extract_poses(
 class _Track:
     """The tracking state across frames: the current run, the record, the counters."""
 
-    def __init__(self, fitter: _Fitter):
+    def __init__(self, fitter: _Fitter, samples: list[tuple[np.ndarray, np.ndarray | None]]):
         self.fitter = fitter
+        self.samples = samples  # frame pairs spread over the video, to calibrate the body on
         self.frames: list[int] = []
         self.poses: list[np.ndarray] = []
         self.scores: list[float] = []
@@ -414,6 +476,9 @@ class _Track:
             pose, quality = self.best_restart(obs_top, obs_side, views, pose, quality)
         if len(self.run) % HEAD_CHECK_EVERY == 0:
             pose, quality = self.check_head_end(obs_top, obs_side, views, pose, quality)
+        if at_bend_limit(pose):
+            self.lose(frame, AT_LIMIT)
+            return
         self.record(frame, pose, quality, obs_top)
         self.check_flip(views)
 
@@ -469,48 +534,22 @@ class _Track:
         time)."""
         fitter = self.fitter
         area = None if fitter.shape is None else self.expected_area
-        obs_top = fitter.top.observe(image_top, area=area)
-        if isinstance(obs_top, Lost):
-            self.lose(frame, obs_top.reason)
+        found = fitter.observe_pair(image_top, image_side, area)
+        if isinstance(found, Lost):
+            self.lose(frame, found.reason)
             return
-        obs_side = None
-        if image_side is not None:
-            # One fish: the side blob at the top blob's column.
-            matrix, offset = fitter.top.view.affine
-            x = (obs_top.centroid[0] - offset[0]) / matrix[0, 0]
-            near = fitter.side.view.project(np.array([x, fitter.mid_height, 0.0]))
-            obs_side = fitter.side.observe(image_side, near)
-            if isinstance(obs_side, Lost):
-                self.lose(frame, obs_side.reason)
-                self.previous_top = obs_top
-                return
+        obs_top, obs_side = found
         path, widths = fitter.midline_of(obs_top)
         if len(path) < 3:
             self.lose(frame, "no fish")
             return
         vote = midline.head_vote(path, widths, self.motion(obs_top))
         if fitter.shape is None:
-            if vote < 0:
-                path, widths = path[::-1], widths[::-1]
-            side_thickness = None
-            if obs_side is not None:
-                side_thickness = bodyfit.column_thickness(obs_side.mask)
-            fitter.set_shape(
-                bodyfit.calibrate_shape(
-                    midline.arc_length(path), widths, fitter.top.view.pixels_per_metre,
-                    side_thickness, None if fitter.side is None
-                    else fitter.side.view.pixels_per_metre,
-                )
-            )
-            vote = 1.0
+            fitter.calibrate(*self.calibration_pair(found))
         else:
             self.reacquired += 1
         views = fitter.views(obs_top, obs_side)
-        gy = fitter.side_height(obs_side)
-        if not self.frames:
-            fitter.refine_shape(fitter.candidates(path, gy)[0], views)
-            fitter.calibrate_height(fitter.candidates(path, gy)[0], views)
-        head_first, tail_first = fitter.candidates(path, gy)
+        head_first, tail_first = fitter.candidates(path, fitter.side_height(obs_side))
         if (
             abs(vote) < CONFIDENT_VOTE
             and self.last_heading is not None
@@ -520,7 +559,43 @@ class _Track:
             turn = abs(wrap_angle(head_first[RY] - self.last_heading[1]))
             vote += 2.0 * (np.cos(turn) if np.isfinite(turn) else 0.0)
         pose, quality = fitter.fit(head_first if vote >= 0 else tail_first, views)
+        if at_bend_limit(pose):
+            self.lose(frame, AT_LIMIT)
+            return
         self.record(frame, pose, quality, obs_top)
+
+    def calibration_pair(self, current: tuple[Observation, Observation | None]):
+        """The blobs (top, side) to calibrate the body on (paper 3.2.3: a nearly straight
+        frame), of the sampled frames and the current one: of those no larger than the
+        median (a blob merged with a wall's shadow is larger) the straighter half, and of
+        these the one whose body length is nearest their upper quartile (pitch, which
+        foreshortens a top view, and a faint tail only ever shorten a blob; a skeleton that
+        strays into a fin lengthens one now and then), preferring a confident head vote. On
+        ground truth the first frame, pitched, calibrated a body 2 % short; on the real larva,
+        often against a wall, the first frame merged with the wall."""
+        found = [current]
+        for image_top, image_side in self.samples:
+            pair = self.fitter.observe_pair(image_top, image_side)
+            if not isinstance(pair, Lost):
+                found.append(pair)
+        rows = []
+        for pair in found:
+            path, widths = self.fitter.midline_of(pair[0])
+            if len(path) < 3:
+                continue
+            arc = midline.arc_length(path)
+            straight = np.linalg.norm(path[-1] - path[0]) / max(arc[-1], 1e-9)
+            vote = midline.head_vote(path, widths)
+            if vote < 0:
+                arc, widths = arc[-1] - arc[::-1], widths[::-1]
+            length = bodyfit.body_length_px(arc, widths)
+            rows.append((length, pair[0].area, straight, abs(vote) >= CONFIDENT_VOTE, pair))
+        if not rows:
+            return current
+        small = [r for r in rows if r[1] <= np.median([r[1] for r in rows])]
+        straight = [r for r in small if r[2] >= np.median([r[2] for r in small])]
+        length = float(np.percentile([r[0] for r in straight], CALIBRATION_PERCENTILE))
+        return min(straight, key=lambda r: (not r[3], abs(r[0] - length)))[4]
 
     def motion(self, obs_top: Observation) -> np.ndarray | None:
         """The blob's displacement (2,) pixels since the previous frame, if there was one."""
