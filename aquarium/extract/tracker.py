@@ -63,7 +63,6 @@ FLIP_TOLERANCE = 0.1  # a turned-round fit may score this much worse and still b
 # ... and more so when the width vote asks for it: a body calibrated on a larva (big head,
 # faint tail) overlaps nearly as well either way round.
 HEAD_END_TOLERANCE = 0.3
-TWO_STAGE = True
 CALIBRATION_PERCENTILE = 75  # of the calibration candidates' body lengths (calibration_pair)
 
 
@@ -236,7 +235,10 @@ class _Fitter:
                 self.outline, start, views[0], views[1] if len(views) > 1 else None,
                 self.shape.length,
             )
-        elif len(views) > 1 and TWO_STAGE:
+        elif len(views) > 1:
+            # The top view fixes the body's shape, then both views place it: the side view
+            # alone would fold the body to match a side blob shorter than the top's (a faint
+            # tail), where it adds little to the bends a top view sees.
             ppm = self.top.view.pixels_per_metre
             pose = refine_pose(self.outline, start, views[:1], self.shape.length, HORIZONTAL, ppm)
             pose = refine_pose(self.outline, pose, views, self.shape.length, RIGID, ppm)
