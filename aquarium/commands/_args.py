@@ -80,3 +80,10 @@ def positive_float(text: str) -> float:
     if not value > 0:
         raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
     return value
+
+
+def add_video_pair(parser: argparse.ArgumentParser, side_help: str) -> None:
+    """The ``--top`` (required) and ``--side`` videos that the extractor's commands (calibrate,
+    extract) take, in that order."""
+    parser.add_argument("--top", metavar="TOP.mp4", required=True, help="the top view")
+    parser.add_argument("--side", metavar="SIDE.mp4", help=side_help)

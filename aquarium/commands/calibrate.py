@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 
+from aquarium.commands._args import add_video_pair
 from aquarium.errors import AquariumError
 from aquarium.extract.calibration import Calibration, view_from_rectangle, write_calibration
 from aquarium.extract.video import VideoReader
@@ -38,8 +39,7 @@ def register(subparsers) -> None:
             "y extent, water surface to floor) and the tank's size in metres."
         ),
     )
-    parser.add_argument("--top", metavar="TOP.mp4", required=True, help="the top view")
-    parser.add_argument("--side", metavar="SIDE.mp4", help="the side view")
+    add_video_pair(parser, "the side view")
     rect = numbers(4, "X0,Y0,X1,Y1 in pixels")
     parser.add_argument("--top-rect", metavar="X0,Y0,X1,Y1", type=rect, required=True)
     parser.add_argument("--side-rect", metavar="X0,Y0,X1,Y1", type=rect)

@@ -12,7 +12,7 @@ import numpy as np
 from tqdm import tqdm
 
 from aquarium.body.shape_file import shape_path_for, write_shape
-from aquarium.commands._args import non_negative_int, positive_int
+from aquarium.commands._args import add_video_pair, non_negative_int, positive_int
 from aquarium.errors import AquariumError
 from aquarium.extract import extract_poses, read_calibration
 from aquarium.extract.overlay import overlay_frames
@@ -34,10 +34,7 @@ def register(subparsers) -> None:
             "it as POSES.shape.json). Frames where the fish is lost are left out."
         ),
     )
-    parser.add_argument("--top", metavar="TOP.mp4", required=True, help="the top view")
-    parser.add_argument(
-        "--side", metavar="SIDE.mp4", help="the side view (without it: horizontal parameters only)"
-    )
+    add_video_pair(parser, "the side view (without it: horizontal parameters only)")
     parser.add_argument("--calib", metavar="calib.json", required=True, help="the calibration")
     parser.add_argument("--out", metavar="poses.csv", required=True, help="the poses to write")
     parser.add_argument(
