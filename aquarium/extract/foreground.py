@@ -23,7 +23,7 @@ LOW_SHARE, MIN_LOW = 0.5, 5
 MIN_STRONG = 3  # sure pixels a blob needs
 # A second blob at least this fraction of the chosen one's area makes the frame ambiguous.
 RIVAL_AREA = 0.5
-RIVAL_REACH = 0.5  # while tracking, within this share of the search reach of the prediction
+RIVAL_REACH = 0.35  # while tracking, within this share of the search reach of the prediction
 # Blobs smaller than this fraction of the expected fish area are noise.
 MIN_AREA_FRACTION = 0.25
 MIN_AREA = 12  # pixels, before the fish's area is known

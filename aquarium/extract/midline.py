@@ -121,23 +121,24 @@ def widths_along(mask: np.ndarray, path: np.ndarray) -> np.ndarray:
     count."""
     if len(path) < 2:
         return np.zeros(len(path))
+    inside = exact_distance(mask)
+    h, w = mask.shape
+    cols = np.clip(path[:, 0].astype(int), 0, w - 1)
+    rows = np.clip(path[:, 1].astype(int), 0, h - 1)
     tangent = np.gradient(path, axis=0)
     tangent /= np.maximum(np.linalg.norm(tangent, axis=1, keepdims=True), 1e-12)
     normal = np.stack([-tangent[:, 1], tangent[:, 0]], axis=1)
-    h, w = mask.shape
-    steps = np.arange(0.5 * CROSS_STEP, float(np.hypot(h, w)) / 2, CROSS_STEP)
+    # No run across is longer than twice the deepest inside distance, where it is capped.
+    steps = np.arange(0.5 * CROSS_STEP, float(inside.max()) + 1.0, CROSS_STEP)
     width = np.zeros(len(path))
     for sign in (1.0, -1.0):
         points = path[:, None, :] + sign * steps[None, :, None] * normal[:, None, :]
-        cols, rows = np.floor(points).astype(int).transpose(2, 0, 1)
-        inside = (cols >= 0) & (cols < w) & (rows >= 0) & (rows < h)
-        inside[inside] = mask[rows[inside], cols[inside]] > 0
-        out = ~inside
+        c, r = np.floor(points).astype(int).transpose(2, 0, 1)
+        within = (c >= 0) & (c < w) & (r >= 0) & (r < h)
+        within[within] = mask[r[within], c[within]] > 0
+        out = ~within
         first_out = np.where(out.any(axis=1), out.argmax(axis=1), len(steps))
         width += first_out * CROSS_STEP
-    inside = exact_distance(mask)
-    cols = np.clip(path[:, 0].astype(int), 0, w - 1)
-    rows = np.clip(path[:, 1].astype(int), 0, h - 1)
     return np.minimum(width, 2.0 * inside[rows, cols])
 
 

@@ -53,7 +53,11 @@ BACKGROUND_SAMPLES = 25
 ACQUIRE_FRAMES = 10  # no fish in this many first frames: the input is refused
 MOTION_GAIN = 4  # a frame's blob motion times this votes for the head end (a few frames' worth)
 POOR_SCORE = 0.45  # 1 - IoU above which a fit is re-acquired from the skeleton
-SEARCH_REACH = 0.9  # the blob is searched within this many body lengths of the prediction
+# The blob is searched within this many body lengths of the predicted G: the fish reaches
+# 0.96 L behind it (5/7 L to joint 7, then the caudal fin), and moves by a frame's swim. (At
+# 0.9 the window cut the tail fin of about every other frame, and each such frame was searched
+# again in the whole frame: 7 % of the time.)
+SEARCH_REACH = 1.3
 FLIP_WINDOW = 12  # frames over which a run's motion is checked for swimming tail first
 FLIP_DISTANCE = 0.5  # body lengths moved tail first over the window that reveal a flip
 SMOOTH_WINDOW, SMOOTH_ORDER = 5, 3
