@@ -12,7 +12,7 @@ import numpy as np
 from tqdm import tqdm
 
 from aquarium.body.shape_file import shape_path_for, write_shape
-from aquarium.commands._args import non_negative_int, positive_int
+from aquarium.commands._args import add_video_pair, non_negative_int, positive_int
 from aquarium.errors import AquariumError
 from aquarium.extract import extract_poses, read_calibration
 from aquarium.extract.overlay import overlay_frames
@@ -34,10 +34,7 @@ def register(subparsers) -> None:
             "it as POSES.shape.json). Frames where the fish is lost are left out."
         ),
     )
-    parser.add_argument("--top", metavar="TOP.mp4", required=True, help="the top view")
-    parser.add_argument(
-        "--side", metavar="SIDE.mp4", help="the side view (without it: horizontal parameters only)"
-    )
+    add_video_pair(parser, "the side view (without it: horizontal parameters only)")
     parser.add_argument("--calib", metavar="calib.json", required=True, help="the calibration")
     parser.add_argument("--out", metavar="poses.csv", required=True, help="the poses to write")
     parser.add_argument(
@@ -96,16 +93,7 @@ def run(args: argparse.Namespace) -> int:
     library = None
     if args.library:
         # Segmented before anything is written: a track with no segment writes nothing.
-        first, last = int(extraction.frames[0]), int(extraction.frames[-1])
-        provenance = {"top": top.name, "first_frame": first, "last_frame": last,
-                      "method": extraction.method}
-        if side is not None:
-            provenance["side"] = side.name
-        track = PoseTrack(poses=extraction.poses, time_s=extraction.frames / extraction.fps,
-                          frame=extraction.frames)
-        library = segment_track(track, str(args.out), SegmentationRules(),
-                                body_length_m=extraction.shape.length)
-        library.shape, library.provenance = extraction.shape, provenance
+        library = segment_extraction(extraction, top, side, str(args.out))
     scores = np.array([f"{s:.4f}" for s in extraction.scores])
     write_poses(args.out, extraction.poses, fps=extraction.fps, frame=extraction.frames,
                 extra={"score": scores})
@@ -116,6 +104,24 @@ def run(args: argparse.Namespace) -> int:
         write_overlay(args.overlay, top, side, calibration, extraction, args.start)
     print(summary(extraction, seconds))
     return 0
+
+
+def segment_extraction(extraction, top: Path, side: Path | None, source: str):
+    """The segment library (paper 4.1) of an :class:`~aquarium.extract.Extraction`, carrying
+    the filmed body and its provenance (the videos' names, the fitted frame range, the
+    method); ``source`` names the track in the segments' provenance. A track with no
+    segment raises one-line :class:`AquariumError` (segment_track's)."""
+    first, last = int(extraction.frames[0]), int(extraction.frames[-1])
+    provenance = {"top": top.name, "first_frame": first, "last_frame": last,
+                  "method": extraction.method}
+    if side is not None:
+        provenance["side"] = side.name
+    track = PoseTrack(poses=extraction.poses, time_s=extraction.frames / extraction.fps,
+                      frame=extraction.frames)
+    library = segment_track(track, source, SegmentationRules(),
+                            body_length_m=extraction.shape.length)
+    library.shape, library.provenance = extraction.shape, provenance
+    return library
 
 
 def summary(extraction, seconds: float) -> str:
