@@ -255,20 +255,25 @@ def test_vertex_lit_levels_shade_like_per_pixel_lighting(ctx, scene):
     assert rgb_a[mask_a].std() > 10  # shaded and patterned, not flat
 
 
+def scattered_fish(scene, n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` fish of 0.2 m at seeded places, headings and bends inside the tank, given their
+    looks; returns poses (n, 9) and lengths (n,)."""
+    scene.set_fish_looks(n, seed=seed)
+    rng = np.random.default_rng(seed)
+    poses = np.zeros((n, 9))
+    poses[:, :3] = rng.uniform([-0.35, 0.05, -0.15], [0.35, 0.4, 0.15], (n, 3))
+    poses[:, 3] = rng.uniform(-np.pi, np.pi, n)
+    poses[:, 5:] = rng.uniform(-0.3, 0.3, (n, 4))
+    return poses, np.full(n, 0.2)
+
+
 def test_moving_still_and_cached_frames_draw_the_same_picture(ctx, scene):
     # Three ways to a frame: a camera that just moved (bodies before the tank), the first
     # still frame (tank alone, kept) and the frames after it (tank copied from the cache).
     # They must give one picture.
     camera = OrbitCamera.fit_tank((480, 270))
     target = RenderTarget(ctx, camera.size)
-    n = 12
-    scene.set_fish_looks(n, seed=8)
-    rng = np.random.default_rng(8)
-    poses = np.zeros((n, 9))
-    poses[:, :3] = rng.uniform([-0.35, 0.05, -0.15], [0.35, 0.4, 0.15], (n, 3))
-    poses[:, 3] = rng.uniform(-np.pi, np.pi, n)
-    poses[:, 5:] = rng.uniform(-0.3, 0.3, (n, 4))
-    lengths = np.full(n, 0.2)
+    poses, lengths = scattered_fish(scene, 12, seed=8)
     try:
         scene.render(target, camera)
         empty = target.read_rgb().astype(int)
@@ -292,13 +297,7 @@ def test_a_clipped_frame_matches_inside_and_leaves_the_kept_tank_whole(ctx, scen
     # a full frame (a screenshot) identical to one never clipped.
     camera = OrbitCamera.fit_tank((320, 180))
     target = RenderTarget(ctx, camera.size)
-    n = 10
-    scene.set_fish_looks(n, seed=3)
-    rng = np.random.default_rng(3)
-    poses = np.zeros((n, 9))
-    poses[:, :3] = rng.uniform([-0.4, 0.05, -0.15], [0.4, 0.4, 0.15], (n, 3))
-    poses[:, 3] = rng.uniform(-np.pi, np.pi, n)
-    lengths = np.full(n, 0.2)
+    poses, lengths = scattered_fish(scene, 10, seed=3)
     left = 90
     visible = (left, 0, camera.size[0] - left, camera.size[1])
     moved = dataclasses.replace(camera, yaw=camera.yaw + 0.2)
