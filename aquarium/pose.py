@@ -53,6 +53,15 @@ def rotation_y(angle: np.ndarray | float) -> np.ndarray:
     )
 
 
+def rotate_y(points: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
+    """``rotation_y(h) @ p`` for points (..., 3) given cos h and sin h broadcastable to (...):
+    the same rotation applied without building matrices (what the scheduler places every
+    frame's G and capsules with)."""
+    x, y, z = points[..., 0], points[..., 1], points[..., 2]
+    rx, rz = cos * x + sin * z, cos * z - sin * x
+    return np.stack([rx, np.broadcast_to(y, rx.shape), rz], axis=-1)
+
+
 def rotation_z(angle: np.ndarray | float) -> np.ndarray:
     """Rotation matrices about +z, shape ``(..., 3, 3)``; +angle turns +x towards +y."""
     c, s = np.cos(angle), np.sin(angle)

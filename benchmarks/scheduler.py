@@ -15,16 +15,19 @@ mean per frame (``ms_per_frame_mean``) is quoted beside the median.
 from __future__ import annotations
 
 import json
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
-from aquarium.motion.synthetic_library import (
-    constructed_library,
-    default_library_for_benchmarks,
-)
+from aquarium.motion.synthetic_library import default_library_for_benchmarks
+
+# The constructed library is a test fixture.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from motion_fixtures import constructed_library  # noqa: E402
 
 
 def measure(graph) -> dict:

@@ -9,14 +9,16 @@ time at the library's median speed, which leaves lookahead less to win there.
 from __future__ import annotations
 
 import json
+import sys
+from pathlib import Path
 
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
-from aquarium.motion.steering_sets import CONTROL_SETS, START, frames_to_visit
-from aquarium.motion.synthetic_library import (
-    constructed_library,
-    default_library_for_benchmarks,
-)
+from aquarium.motion.synthetic_library import default_library_for_benchmarks
+
+# The constructed library and the control-point sets are test fixtures.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from motion_fixtures import CONTROL_SETS, START, constructed_library, frames_to_visit  # noqa: E402
 
 
 def measure(graph) -> dict:

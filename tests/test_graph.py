@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from motion_fixtures import SPEED_BINS, constructed_library, segment_poses
 
 from aquarium.errors import AquariumError
 from aquarium.motion.graph import (
@@ -16,7 +17,6 @@ from aquarium.motion.graph import (
     graph_adjacency,
 )
 from aquarium.motion.library import Segment, SegmentLibrary
-from aquarium.motion.synthetic_library import SPEED_BINS, constructed_library, segment_poses
 from aquarium.pose import RZ
 
 

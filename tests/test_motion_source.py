@@ -5,11 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from motion_fixtures import constructed_library
 
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.source import MotionSource, RecordedMotion, ScheduledMotion, SwimmerMotion
-from aquarium.motion.synthetic_library import constructed_library
 from aquarium.pose import write_poses
 from aquarium.swimmer.swimmer import Swimmer
 

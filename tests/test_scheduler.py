@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from motion_fixtures import constructed_library
 
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
-from aquarium.motion.synthetic_library import constructed_library
 from aquarium.pose import wrap_angle
 from aquarium.tank import Tank
 

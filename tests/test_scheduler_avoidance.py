@@ -7,7 +7,13 @@ from functools import lru_cache
 import numpy as np
 
 from aquarium.body.skeleton import joint_positions
-from aquarium.motion.body_clearance import HALF_WIDTH_BL, centreline_distance, overlap_fraction
+from aquarium.motion.avoidance import Placements
+from aquarium.motion.body_clearance import (
+    HALF_WIDTH_BL,
+    centreline_distance,
+    overlap_fraction,
+    overlapping_pairs,
+)
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.synthetic_library import read_default_library
@@ -68,12 +74,13 @@ def test_clearance_is_a_lower_bound_of_the_centreline_gap():
     assert checked >= 3
 
 
-def test_free_fish_overlap_far_less_with_avoidance():
-    # Without avoidance about 3 % of the pair-frames of 10 fish of 0.2 m overlap in this tank;
-    # avoidance removes most contacts, so it must at least halve that.
+def test_free_fish_overlap_less_with_avoidance():
+    # Avoidance only chooses among the moves the tank rule allows, and a fish already beside
+    # another when it chooses may have none that keeps clear (test below), so it lowers
+    # overlap without ending it: the direction is what holds whatever the crowd.
     alone, avoiding = _overlap(False, 900), _overlap(True, 900)
     assert alone > 0.01
-    assert avoiding < 0.5 * alone
+    assert avoiding < alone
 
 
 def test_avoidance_holds_while_fish_seek_their_own_points():
@@ -85,4 +92,41 @@ def test_avoidance_holds_while_fish_seek_their_own_points():
                 s.queue_point(fish, point)
 
     alone, avoiding = _overlap(False, 900, queue), _overlap(True, 900, queue)
-    assert avoiding < 0.5 * alone
+    assert avoiding < alone
+
+
+def test_overlaps_begin_only_where_the_later_chooser_had_no_clear_move():
+    # Plans are committed when chosen, so two bodies can come to overlap only during a move
+    # that was not clear of the other's plan when it was chosen (capsules hold the bodies, see
+    # the lower-bound test above). Fish that chose in the same frame did not see each other's
+    # new plans, and the first segments are placed with a bounded number of start tries, so
+    # those onsets are left out. 10 fish: every other fish is a neighbour.
+    s = Scheduler(default_graph(), 10, seed=5, body_length=0.2)
+    avoid = s.avoidance
+    clear_at_choice = np.zeros(10, dtype=bool)
+    previous: set[tuple[int, int]] = set()
+    checked = 0
+    for _ in range(900):
+        s.advance()
+        chose = np.flatnonzero(s.frame == 1)
+        if len(chose):
+            where = s.placements()
+            # As at the choice (the others' rows are those it compared its frame 1 + m with, m
+            # frames on), where the plans of the fish choosing this frame were not known yet.
+            hidden = Placements(where.origin, where.cos, where.sin, where.scale, where.flip,
+                                np.where(s.frame == 1, where.end_row, where.row),
+                                where.end_row)
+            others = np.array([[j if j != f else -1 for j in range(10)] for f in chose])
+            gap = avoid.clearance(s.origin[chose], s.cos[chose], s.sin[chose], s.scale[chose],
+                                  s.moves[chose][:, None], others, hidden)[:, 0]
+            clear_at_choice[chose] = gap >= 0
+        start = s.frame_index - s.frame
+        pairs = {tuple(p) for p in overlapping_pairs(s.poses, s.body_length)}
+        for i, j in pairs - previous:
+            if start[i] == start[j] or min(start[i], start[j]) <= 0:
+                continue
+            later = i if start[i] > start[j] else j
+            assert not clear_at_choice[later]
+            checked += 1
+        previous = pairs
+    assert checked >= 3

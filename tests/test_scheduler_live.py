@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from motion_fixtures import constructed_library
 
 from aquarium.errors import AquariumError
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.steering import PlanRequest
-from aquarium.motion.synthetic_library import constructed_library
 
 GRAPH = build_graph(constructed_library())
 

@@ -12,16 +12,16 @@ from functools import lru_cache
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from motion_fixtures import CONTROL_SETS, SPEED_BINS, START, frames_to_visit, segment_poses
 
 from aquarium.motion.graph import PITCH_JUMP_MAX_RAD, build_graph
 from aquarium.motion.library import Segment, SegmentLibrary
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.scheduler_database import move_flip, move_segment
 from aquarium.motion.scheduler_recovery import recovery_move
-from aquarium.motion.scheduler_tank import end_state, rotate_y
-from aquarium.motion.steering_sets import CONTROL_SETS, START, frames_to_visit
-from aquarium.motion.synthetic_library import SPEED_BINS, segment_poses, swum_library
-from aquarium.pose import POSITION, RY, RZ, wrap_angle
+from aquarium.motion.scheduler_tank import end_state
+from aquarium.motion.synthetic_library import swum_library
+from aquarium.pose import POSITION, RY, RZ, rotate_y, wrap_angle
 from aquarium.tank import DEFAULT_TANK, Tank
 
 

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+from motion_fixtures import CONTROL_SETS, START, constructed_library, frames_to_visit
 
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
-from aquarium.motion.steering_sets import CONTROL_SETS, START, frames_to_visit
-from aquarium.motion.synthetic_library import constructed_library
 
 GRAPH = build_graph(constructed_library())
 

@@ -7,16 +7,12 @@ from importlib import resources
 
 import numpy as np
 import pytest
+from motion_fixtures import constructed_library, segment_poses
 
 from aquarium.cli import main
 from aquarium.motion.graph import PITCH_JUMP_MAX_RAD
 from aquarium.motion.library import Segment, SegmentLibrary, write_library
-from aquarium.motion.synthetic_library import (
-    DEFAULT_LIBRARY_ASSET,
-    constructed_library,
-    read_default_library,
-    segment_poses,
-)
+from aquarium.motion.synthetic_library import DEFAULT_LIBRARY_ASSET, read_default_library
 from aquarium.pose import RZ, read_poses
 from aquarium.tank import Tank
 

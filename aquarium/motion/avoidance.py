@@ -35,7 +35,7 @@ import numpy as np
 from aquarium.body.skeleton import local_joints, to_world
 from aquarium.motion.body_clearance import HALF_WIDTH_BL, segment_distance
 from aquarium.motion.scheduler_database import SegmentDatabase, move_flip, move_segment
-from aquarium.motion.scheduler_tank import rotate_y
+from aquarium.pose import rotate_y
 
 # Above this many fish avoidance runs on a budget (see the module docstring and the
 # scheduler's crowd rules). In the default tank with fish of 0.2 m the full search costs ~35 ms

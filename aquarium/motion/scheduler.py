@@ -49,11 +49,10 @@ from aquarium.motion.scheduler_tank import (
     heading_sector,
     move_allowed,
     move_table,
-    rotate_y,
     sector_bounds,
 )
 from aquarium.motion.steering import STALL_FRAMES, PlanRequest, Steering
-from aquarium.pose import GX, GY, GZ, POSITION, RY, RZ
+from aquarium.pose import GX, GY, GZ, POSITION, RY, RZ, rotate_y
 from aquarium.tank import DEFAULT_TANK, Tank
 
 # G keeps this many body lengths off the glass, so the head stays in the water too.
@@ -68,8 +67,11 @@ START_TRIES = 200
 START_AVOID_TRIES = 20
 # Candidates a seeking fish tests for clearance, best planned first (see _choose_steered).
 STEER_OPTIONS = 8
-# More moves a free fish whose picks are all blocked by other fish tests (see _clearest).
-BLOCKED_OPTIONS = 24
+# More moves a free fish whose picks are all blocked by other fish tests (see _clearest). A
+# blocked fish is nearly always already beside another when it chooses (5 in 6 blocked choices
+# at 30 fish overlap from their first frame), so what it needs is the move that leaves soonest:
+# 10 fish of 0.2 m over 60 s, 5 seeds, mean overlap 1.61 % with 24 moves, 1.30 % with 96.
+BLOCKED_OPTIONS = 64
 # A free fish prefers moves that keep this much more than clear of the others (body lengths):
 # a move that only just clears leaves the next fish to choose no room.
 COMFORT_BL = 0.1
@@ -156,7 +158,7 @@ class Scheduler:
                 f"{tank.width}x{tank.height}x{tank.depth} m (needed to keep fish inside it for "
                 "ever); use a larger tank, smaller fish or a library with more turns"
             )
-        self.paths = build_paths(db, self.orbits)
+        self.paths = build_paths(db, self.orbits, room=room)
         self.bounds = sector_bounds(db, self.paths)
         self.rule = TankRule(db, self.successors, self.bounds)
         self.avoidance = Avoidance(db, tank.lower, tank.size) if avoidance else None
@@ -399,8 +401,9 @@ class Scheduler:
         np.take(self.database.poses, self._row, axis=0, out=poses)
         x, y, z, ry = poses[:, GX], poses[:, GY], poses[:, GZ], poses[:, RY]
         a, b, c = self._scratch
-        # R_y: x' = cos x + sin z (into a), z' = cos z - sin x (into c), before either is
-        # overwritten; then scale and move to the origin.
+        # pose.rotate_y in place (this runs for every fish every frame): x' = cos x + sin z
+        # (into a), z' = cos z - sin x (into c), before either is overwritten; then scale and
+        # move to the origin.
         np.multiply(self.cos, x, out=a)
         np.multiply(self.sin, z, out=b)
         a += b

@@ -47,8 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aquarium.motion.scheduler_database import SegmentDatabase, move_flip, move_segment
-from aquarium.motion.scheduler_tank import rotate_y
-from aquarium.pose import wrap_angle
+from aquarium.pose import rotate_y, wrap_angle
 
 # A lap must turn by at least this much: a smaller turn circles too wide to help.
 MIN_ORBIT_TURN_RAD = np.radians(10.0)
@@ -67,9 +66,13 @@ STRAIGHT_RAD = np.radians(5.0)
 ORBITS_PER_SIDE = 1
 # Recovery paths kept per joint state (the union over them decides "recoverable"); more paths
 # allow more moves near the glass, each costs one box per (segment, sector) in the move table.
-# Measured on the swimmer-derived default library: 8 paths allow 0.61 of random moves from
-# random states, 4 paths 0.59, at half the memory read per test; so 4.
-MAX_PATHS = 4
+# Measured on the swimmer-derived default library, from random starts in the default tank: with
+# 4 paths a move ending in the fast speed bin was allowed 0.23 of the time against 0.65 for the
+# cruising bin (a level state's 4 slots hold its two orbit phases and their mirror images, so
+# the fast one had no room for a step into a slower, tighter orbit), with 8 paths 0.43; walks
+# then swim fast as often as their source (speed KS 0.12 -> 0.06-0.10) for no measurable cost
+# in benchmarks/scheduler.py (the test reads 8 booleans as one word).
+MAX_PATHS = 8
 
 
 @dataclass
@@ -150,10 +153,8 @@ def _cycle_geometry(db: SegmentDatabase, cycles: np.ndarray) -> _Geometry:
     heading = np.zeros((count, n + 1))
     for k in range(n):
         seg = cycles[:, k]
-        co, si = np.cos(heading[:, k]), np.sin(heading[:, k])
-        ex, ez = db.end_position[seg, 0], db.end_position[seg, 2]
-        xz[:, k + 1, 0] = xz[:, k, 0] + co * ex + si * ez
-        xz[:, k + 1, 1] = xz[:, k, 1] + co * ez - si * ex
+        step = rotate_y(db.end_position[seg], np.cos(heading[:, k]), np.sin(heading[:, k]))
+        xz[:, k + 1] = xz[:, k] + step[:, [0, 2]]
         heading[:, k + 1] = heading[:, k] + db.end_heading[seg]
     turn = wrap_angle(heading[:, n])
     # Fixed point q = d + R q of the lap p -> d + R(Theta) p, with R acting on (x, z) as
@@ -166,9 +167,9 @@ def _cycle_geometry(db: SegmentDatabase, cycles: np.ndarray) -> _Geometry:
     for k in range(n):
         seg = cycles[:, k]
         points = db.track[seg]  # (N, L, 3), every frame (padding repeats the last)
-        co, si = np.cos(heading[:, k])[:, None], np.sin(heading[:, k])[:, None]
-        x = xz[:, k, 0, None] + co * points[..., 0] + si * points[..., 2]
-        z = xz[:, k, 1, None] + co * points[..., 2] - si * points[..., 0]
+        placed = rotate_y(points, np.cos(heading[:, k])[:, None], np.sin(heading[:, k])[:, None])
+        x = xz[:, k, 0, None] + placed[..., 0]
+        z = xz[:, k, 1, None] + placed[..., 2]
         far = np.hypot(x - centre[:, 0, None], z - centre[:, 1, None]).max(axis=1)
         radius = np.maximum(radius, far)
     # Heights over three laps, laps alternating captured (+1) and mirrored (-1).
@@ -389,16 +390,32 @@ def _state_distance(db: SegmentDatabase, has_orbit: np.ndarray) -> np.ndarray:
 
 
 def build_paths(
-    database: SegmentDatabase, orbits: Orbits, max_paths: int = MAX_PATHS
+    database: SegmentDatabase,
+    orbits: Orbits,
+    max_paths: int = MAX_PATHS,
+    room: np.ndarray | None = None,
 ) -> RecoveryPaths:
-    """Each joint state's recovery paths: orbit phases (best first), else steps towards an
-    orbit, at most ``max_paths`` per state. Mirror images go to the mirrored state: the paths
-    of ``mirror_state[s]`` are those of ``s`` mirrored, slot by slot (a self-mirror state, a
-    level pitch class, holds mirror pairs), which the move table relies on. States with no way
-    to an orbit get none."""
+    """Each joint state's recovery paths, at most ``max_paths`` per state: its orbit phases
+    (best first), then steps (a move, then a kept path of the state it ends in) chosen to cover
+    as many starts as possible (:func:`_most_covering`, over starts in a box of size ``room``
+    (3,), library units, m). Mirror images go to the mirrored state: the paths of
+    ``mirror_state[s]`` are those of ``s`` mirrored, slot by slot (a self-mirror state, a level
+    pitch class, holds mirror pairs), which the move table relies on. States with no way to an
+    orbit get none.
+
+    A step leads to a state that comes strictly earlier in an order symmetric under mirroring
+    (fewer moves to an orbit, then a tighter orbit, then a smaller |pitch class|), so the
+    recursion ends and every kept path's tail is a kept path. Why steps also for states that
+    have orbit phases: a pitched or fast state's orbits are the few cycles that pass through it,
+    often wide ones, and a fish may take a move into that state only where one of its paths
+    fits. With those alone, in the default tank, a climbing or diving move was allowed from 0.18
+    of random starts against 0.50 for a level one, and walks kept level; one step into the state
+    of the tightest orbit fits nearly wherever a level move does (0.50-0.56)."""
     db = database
     n_states = db.n_states
     mirror_state = db.mirror_state
+    n_classes = int(mirror_state[0]) + 1
+    tilt = np.abs(np.arange(n_states) % n_classes - n_classes // 2)
     half = max(1, max_paths // 2)
     base: dict[int, list[tuple[int, np.ndarray, np.ndarray]]] = {b: [] for b in range(n_states)}
     for q in range(len(orbits.first)):
@@ -408,43 +425,50 @@ def build_paths(
         entry = (int(orbits.first[q]), points, np.tile([r, 0.0, r], (2, 1)))
         base[int(orbits.begin_state[q])].append(entry)
 
-    def mirrored(entry):
-        move, points, pad = entry
-        return move ^ 1, points * np.array([1.0, -1.0, 1.0]), pad
-
     has_orbit = np.array([len(base[b]) + len(base[int(mirror_state[b])]) > 0
                           for b in range(n_states)])
     distance = _state_distance(db, has_orbit)
+    # Where steps may lead: towards an orbit, then towards the tightest orbits (the smallest
+    # radius plus band among a state's own and its mirror image's phases), then towards level.
+    tightness = np.full(n_states, np.inf)
+    np.minimum.at(tightness, orbits.begin_state, orbits.radius + orbits.high - orbits.low)
+    tightness = np.minimum(tightness, tightness[mirror_state])
+    keys = np.stack([distance, tightness, tilt], axis=1)
+    order = np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
     moves = np.arange(2 * db.n_segments, dtype=np.int64)
     move_begin, move_end = db.move_begin_state(moves), db.move_end_state(moves)
+    starts = _sample_starts(room)
     memo: dict[int, list[tuple[int, np.ndarray, np.ndarray]]] = {}
 
     def paths_of(b: int) -> list[tuple[int, np.ndarray, np.ndarray]]:
-        # Steps lead to states strictly closer to an orbit, so the recursion ends.
         if b in memo:
             return memo[b]
         m = int(mirror_state[b])
         if m < b:
-            memo[b] = [mirrored(e) for e in paths_of(m)]
+            memo[b] = [_mirrored(e) for e in paths_of(m)]
             return memo[b]
         own = list(base[b])
         if m != b:
-            own += [mirrored(e) for e in base[m]]
-        if not own and distance[b] < n_states + 1:
-            for step in np.flatnonzero((move_begin == b) & (distance[move_end] < distance[b])):
+            own += [_mirrored(e) for e in base[m]]
+        slots = half if m == b else max_paths
+        earlier = order[move_end[move_begin == b]] < order[b]
+        if len(own) < slots and earlier.any():
+            candidates = []
+            for step in moves[move_begin == b][earlier]:
                 seg = int(step) >> 1
                 flip = np.array([1.0, -1.0 if step & 1 else 1.0, 1.0])
                 footprint = db.footprint[seg] * flip
                 radius = np.full_like(footprint, db.footprint_radius[seg])
                 turn = db.end_heading[seg]
-                end = db.end_position[seg] * flip
+                step_end = db.end_position[seg] * flip
                 for _, points, pad in paths_of(int(move_end[step])):
                     # The tail starts where the step ends: move its points into its start frame.
-                    moved = end + rotate_y(points, np.cos(turn), np.sin(turn))
-                    own.append((int(step), np.concatenate([footprint, moved]),
-                                np.concatenate([radius, pad])))
+                    moved = step_end + rotate_y(points, np.cos(turn), np.sin(turn))
+                    candidates.append((int(step), np.concatenate([footprint, moved]),
+                                       np.concatenate([radius, pad])))
+            own += _most_covering(own, candidates, slots - len(own), starts, room, m == b)
         if m == b:
-            memo[b] = [e for entry in own[:half] for e in (entry, mirrored(entry))]
+            memo[b] = [e for entry in own[:half] for e in (entry, _mirrored(entry))]
         else:
             memo[b] = own[:max_paths]
         return memo[b]
@@ -462,6 +486,69 @@ def build_paths(
             rows = np.minimum(np.arange(n_points), len(pts) - 1)  # repeat the last point
             points[b, p], pad[b, p] = pts[rows], pd[rows]
     return RecoveryPaths(first, points, pad, orbits)
+
+
+# Seeded starts (G, heading) over which candidate recovery paths are compared.
+COVER_SAMPLES = 512
+
+
+def _mirrored(entry: tuple[int, np.ndarray, np.ndarray]) -> tuple[int, np.ndarray, np.ndarray]:
+    """A path (first move, points (M, 3), pad (M, 3)) mirrored vertically."""
+    move, points, pad = entry
+    return move ^ 1, points * np.array([1.0, -1.0, 1.0]), pad
+
+
+def _sample_starts(room: np.ndarray | None) -> tuple[np.ndarray, np.ndarray] | None:
+    """``COVER_SAMPLES`` seeded starts: G (N, 3) uniform in the box [0, room] and headings (N,)
+    uniform; None for an unbounded room."""
+    if room is None or not np.all(np.isfinite(room)):
+        return None
+    rng = np.random.default_rng(0)
+    return rng.uniform(0.0, 1.0, (COVER_SAMPLES, 3)) * room, rng.uniform(-np.pi, np.pi,
+                                                                          COVER_SAMPLES)
+
+
+def _fits(entry: tuple[int, np.ndarray, np.ndarray], starts, room: np.ndarray) -> np.ndarray:
+    """(N,) bool: the path's points, grown by their pads, lie in [0, room] from each start."""
+    _, points, pad = entry
+    g, heading = starts
+    placed = g[:, None, :] + rotate_y(points[None], np.cos(heading)[:, None],
+                                      np.sin(heading)[:, None])
+    return ((placed - pad >= 0) & (placed + pad <= room)).all(axis=(1, 2))
+
+
+def _extent(entry: tuple[int, np.ndarray, np.ndarray]) -> float:
+    """How far the path strays from its start: the largest |point| + pad (m)."""
+    _, points, pad = entry
+    return float((np.abs(points) + pad).max())
+
+
+def _most_covering(kept, candidates, count, starts, room, paired):
+    """Up to ``count`` of ``candidates`` added greedily to the paths ``kept``, each time the one
+    that fits from the most starts where none chosen so far fits (ties and an unbounded room:
+    the most compact, :func:`_extent`). ``paired``: each path will be kept with its mirror
+    image, so it covers where either fits."""
+    order = sorted(range(len(candidates)), key=lambda i: _extent(candidates[i]))
+    candidates = [candidates[i] for i in order]
+    if starts is None or not candidates:
+        return candidates[:count]
+
+    def cover(entry):
+        fits = _fits(entry, starts, room)
+        return fits | _fits(_mirrored(entry), starts, room) if paired else fits
+
+    covered = np.zeros(len(starts[1]), dtype=bool)
+    for entry in kept:
+        covered |= cover(entry)
+    fits = np.array([cover(c) for c in candidates])
+    chosen = []
+    for _ in range(min(count, len(candidates))):
+        gain = (fits & ~covered).sum(axis=1)
+        gain[chosen] = -1
+        best = int(gain.argmax())  # the first best: the most compact among equals
+        chosen.append(best)
+        covered |= fits[best]
+    return [candidates[i] for i in chosen]
 
 
 def recovery_move(

@@ -48,9 +48,9 @@ from aquarium.motion.scheduler_database import (
     move_mirrored,
     move_segment,
 )
-from aquarium.pose import wrap_angle
+from aquarium.pose import rotate_y, wrap_angle
 
-if TYPE_CHECKING:  # the recovery module builds on rotate_y from here
+if TYPE_CHECKING:  # the recovery module builds on this one
     from aquarium.motion.scheduler_recovery import RecoveryPaths
 
 # 2 degree sectors: the box of a point 0.8 m away (a fast fish's whole recovery path) grows by
@@ -65,13 +65,6 @@ def heading_sector(heading: np.ndarray, n_sectors: int = N_SECTORS) -> np.ndarra
     # angle (numpy's float remainder is slow) and needs no clipping.
     u = np.floor(np.multiply(heading, n_sectors / (2 * np.pi)) + n_sectors / 2)
     return u.astype(np.int64) % n_sectors
-
-
-def rotate_y(points: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
-    """``R_y(h) @ p`` for points (..., 3) given cos h and sin h broadcastable to (...)."""
-    x, y, z = points[..., 0], points[..., 1], points[..., 2]
-    rx, rz = cos * x + sin * z, cos * z - sin * x
-    return np.stack([rx, np.broadcast_to(y, rx.shape), rz], axis=-1)
 
 
 def end_state(
@@ -139,9 +132,8 @@ def _sector_boxes(points: np.ndarray, pad: np.ndarray, n_sectors: int):
     px, pz = points[..., None, :, 0], points[..., None, :, 2]  # (..., 1, M)
     arc = 2 * np.hypot(px, pz) * np.sin(delta / 4)
     grow_x, grow_z = pad[..., None, :, 0] + arc, pad[..., None, :, 2] + arc
-    # rotate_y per sector, x and z apart: the height does not depend on the heading.
-    x = cos * px + sin * pz  # (..., J, M)
-    z = cos * pz - sin * px
+    placed = rotate_y(points[..., None, :, :], cos, sin)  # (..., J, M, 3)
+    x, z = placed[..., 0], placed[..., 2]
     shape = x.shape[:-1]
     y_lo = np.broadcast_to((points[..., 1] - pad[..., 1]).min(axis=-1)[..., None], shape)
     y_hi = np.broadcast_to((points[..., 1] + pad[..., 1]).max(axis=-1)[..., None], shape)

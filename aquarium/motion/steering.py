@@ -31,8 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from aquarium.motion.scheduler_database import move_flip, move_segment
-from aquarium.motion.scheduler_tank import TankRule, end_state, rotate_y
-from aquarium.pose import POSITION, RY, wrap_angle
+from aquarium.motion.scheduler_tank import TankRule, end_state
+from aquarium.pose import POSITION, RY, rotate_y, wrap_angle
 
 PLANNERS = ("lookahead", "greedy")
 LOOKAHEAD_DEPTH = 3
