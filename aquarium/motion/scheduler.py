@@ -69,9 +69,11 @@ START_AVOID_TRIES = 20
 STEER_OPTIONS = 8
 # More moves a free fish whose picks are all blocked by other fish tests (see _clearest). A
 # blocked fish is nearly always already beside another when it chooses (5 in 6 blocked choices
-# at 30 fish overlap from their first frame), so what it needs is the move that leaves soonest:
-# 10 fish of 0.2 m over 60 s, 5 seeds, mean overlap 1.61 % with 24 moves, 1.30 % with 96.
-BLOCKED_OPTIONS = 64
+# at 30 fish overlap from their first frame), so what it needs is the move that leaves soonest.
+# More moves find it more often (10 fish of 0.2 m over 60 s, 5 seeds: mean overlap 1.61 % with
+# 24, 1.30 % with 96) but cost the window too much: 30 fish of 0.2 m took 27 ms a frame with
+# 64 against 10 ms with 24.
+BLOCKED_OPTIONS = 24
 # A free fish prefers moves that keep this much more than clear of the others (body lengths):
 # a move that only just clears leaves the next fish to choose no room.
 COMFORT_BL = 0.1
