@@ -84,9 +84,10 @@ def test_free_fish_overlap_less_with_avoidance():
 
 
 def test_avoidance_holds_while_fish_seek_their_own_points():
-    rng = np.random.default_rng(12)
-
     def queue(s):
+        # The same points for both runs (a generator made once would give the second run
+        # other points).
+        rng = np.random.default_rng(12)
         for fish in range(s.n_fish):
             for point in rng.uniform(s.lower[fish], s.upper[fish], (3, 3)):
                 s.queue_point(fish, point)

@@ -44,6 +44,7 @@ from aquarium.motion.scheduler_database import (
 from aquarium.motion.scheduler_recovery import build_paths, find_orbits, recovery_move
 from aquarium.motion.scheduler_tank import (
     TankRule,
+    acceptance_rates,
     box_room,
     end_state,
     heading_sector,
@@ -60,6 +61,9 @@ WALL_MARGIN_BODY_LENGTHS = 0.3
 # Random picks per fish before the exhaustive search over all its successors (a pick is
 # allowed about one time in three in the benchmark's crowded tank, so 6 leave ~1 fish in 10).
 REJECTION_DRAWS = 6
+# Acceptance rates below this count as this (a move allowed from almost nowhere must not take
+# almost every choice where it is allowed).
+MIN_ACCEPTANCE = 0.05
 # Moves tested in the second round for a fish whose first draws all failed (see _choose_any).
 SEARCH_MOVES = 32
 START_TRIES = 200
@@ -163,6 +167,12 @@ class Scheduler:
         self.paths = build_paths(db, self.orbits, room=room)
         self.bounds = sector_bounds(db, self.paths)
         self.rule = TankRule(db, self.successors, self.bounds)
+        # Free fish take each allowed move with weight 1 / (how often the rule allows it), so
+        # that, over the tank, every move is taken about as often as its source took it.
+        lower, upper = self._box(np.array([self.default_length]))
+        rates = acceptance_rates(self.rule, lower[0], upper[0],
+                                 self.default_length / db.body_length_m)
+        self.acceptance = np.maximum(rates, MIN_ACCEPTANCE)
         self.avoidance = Avoidance(db, tank.lower, tank.size) if avoidance else None
         self._crowd_tested = -1  # the last frame a crowd's choosers were tested
         self.frame_index = 0
@@ -584,20 +594,27 @@ class Scheduler:
         one per round. Fish whose picks all fail go to a second round (:meth:`_choose_any`).
         """
         db = self.database
-        n = len(fish)
         first_member = db.state_start[state][:, None]
         counts = db.state_start[state + 1][:, None] - first_member
         # floor(u count) with u uniform in [0, 1) is uniform over 0..count-1 (and < count
         # in floating point).
-        draw = (self._uniform(fish, REJECTION_DRAWS) * counts).astype(np.int64)
+        scaled = self._uniform(fish, REJECTION_DRAWS) * counts
+        draw = scaled.astype(np.int64)
         moves = db.state_moves[first_member + draw]  # (n, REJECTION_DRAWS)
         ok = self._candidates_allowed(fish, moves)
-        chosen = moves[np.arange(n), ok.argmax(axis=1)]
+        # Weighted order (Efraimidis-Spirakis keys u ** (1 / weight), weight 1 / acceptance):
+        # the first allowed draw is each one with probability proportional to its weight. The
+        # key's uniform is the draw's fractional part, independent of which move it picked.
+        key = np.where(ok, (scaled - draw) ** self.acceptance[moves], -1.0)
+        order = np.argsort(-key, axis=1, kind="stable")
+        moves = np.take_along_axis(moves, order, axis=1)
+        ok = np.take_along_axis(ok, order, axis=1)
+        chosen = moves[:, 0].copy()
         if self.avoidance is not None:
-            has = np.flatnonzero(ok.any(axis=1))
+            has = np.flatnonzero(ok[:, 0])
             if len(has):
-                # The draws are in random order, so the first clear allowed one is uniform
-                # over the clear allowed draws.
+                # In that order, the first clear allowed one is again weighted over the clear
+                # allowed draws.
                 chosen[has] = self._clearest(fish[has], np.where(ok[has], moves[has], -1),
                                              state[has])
         rest = np.flatnonzero(~ok.any(axis=1))

@@ -285,3 +285,29 @@ class TankRule:
         """All moves (n, W) of joint states ``state`` (n,) (padded -1) and the rule (n, W)."""
         options = self.successors[state]
         return options, self.allowed(lower, upper, scale, start, heading, options)
+
+
+# Seeded starts over which acceptance_rates averages, and how many are tested at once.
+ACCEPTANCE_STARTS = 1024
+ACCEPTANCE_CHUNK = 128
+
+
+def acceptance_rates(rule: TankRule, lower: np.ndarray, upper: np.ndarray,
+                     scale: float) -> np.ndarray:
+    """(2 C,) float64: the fraction of starts (G uniform in the box [lower, upper] (3,) m,
+    heading uniform; seeded) from which each move passes the tank rule, for a fish of
+    ``scale``. Moves that travel far, or end in states whose recovery paths are large, are
+    allowed less often: a uniform choice among allowed moves then takes them less often than
+    the source did."""
+    rng = np.random.default_rng(0)
+    moves = np.arange(2 * rule.database.n_segments, dtype=np.int64)
+    passed = np.zeros(len(moves))
+    for first in range(0, ACCEPTANCE_STARTS, ACCEPTANCE_CHUNK):
+        n = min(ACCEPTANCE_CHUNK, ACCEPTANCE_STARTS - first)
+        start = lower + rng.uniform(0.0, 1.0, (n, 3)) * (upper - lower)
+        heading = rng.uniform(-np.pi, np.pi, n)
+        ok = rule.allowed(np.broadcast_to(lower, (n, 3)), np.broadcast_to(upper, (n, 3)),
+                          np.full(n, scale), start, heading,
+                          np.broadcast_to(moves, (n, len(moves))))
+        passed += ok.sum(axis=0)
+    return passed / ACCEPTANCE_STARTS
