@@ -489,7 +489,7 @@ def build_paths(
 
 
 # Seeded starts (G, heading) over which candidate recovery paths are compared.
-COVER_SAMPLES = 512
+COVER_SAMPLES = 256
 
 
 def _mirrored(entry: tuple[int, np.ndarray, np.ndarray]) -> tuple[int, np.ndarray, np.ndarray]:
@@ -508,13 +508,21 @@ def _sample_starts(room: np.ndarray | None) -> tuple[np.ndarray, np.ndarray] | N
                                                                           COVER_SAMPLES)
 
 
-def _fits(entry: tuple[int, np.ndarray, np.ndarray], starts, room: np.ndarray) -> np.ndarray:
-    """(N,) bool: the path's points, grown by their pads, lie in [0, room] from each start."""
-    _, points, pad = entry
+def _fits(entries: list[tuple[int, np.ndarray, np.ndarray]], starts, room: np.ndarray
+          ) -> np.ndarray:
+    """(K, N) bool: each path's points (first move, points (M, 3), pad (M, 3)), grown by their
+    pads, lie in [0, room] from each start."""
     g, heading = starts
-    placed = g[:, None, :] + rotate_y(points[None], np.cos(heading)[:, None],
-                                      np.sin(heading)[:, None])
-    return ((placed - pad >= 0) & (placed + pad <= room)).all(axis=(1, 2))
+    width = max(len(points) for _, points, _ in entries)
+    # Paths padded to one length by repeating their last point (which changes no answer).
+    points = np.stack([np.concatenate([p, np.repeat(p[-1:], width - len(p), 0)])
+                       for _, p, _ in entries])  # (K, M, 3)
+    pad = np.stack([np.concatenate([d, np.repeat(d[-1:], width - len(d), 0)])
+                    for _, _, d in entries])
+    placed = g[None, :, None, :] + rotate_y(points[:, None], np.cos(heading)[None, :, None],
+                                            np.sin(heading)[None, :, None])  # (K, N, M, 3)
+    pad = pad[:, None]
+    return ((placed - pad >= 0) & (placed + pad <= room)).all(axis=(2, 3))
 
 
 def _extent(entry: tuple[int, np.ndarray, np.ndarray]) -> float:
@@ -533,14 +541,14 @@ def _most_covering(kept, candidates, count, starts, room, paired):
     if starts is None or not candidates:
         return candidates[:count]
 
-    def cover(entry):
-        fits = _fits(entry, starts, room)
-        return fits | _fits(_mirrored(entry), starts, room) if paired else fits
+    def cover(entries):
+        fits = _fits(entries, starts, room)
+        return fits | _fits([_mirrored(e) for e in entries], starts, room) if paired else fits
 
     covered = np.zeros(len(starts[1]), dtype=bool)
-    for entry in kept:
-        covered |= cover(entry)
-    fits = np.array([cover(c) for c in candidates])
+    if kept:
+        covered |= cover(kept).any(axis=0)
+    fits = cover(candidates)
     chosen = []
     for _ in range(min(count, len(candidates))):
         gain = (fits & ~covered).sum(axis=1)

@@ -132,8 +132,10 @@ def _sector_boxes(points: np.ndarray, pad: np.ndarray, n_sectors: int):
     px, pz = points[..., None, :, 0], points[..., None, :, 2]  # (..., 1, M)
     arc = 2 * np.hypot(px, pz) * np.sin(delta / 4)
     grow_x, grow_z = pad[..., None, :, 0] + arc, pad[..., None, :, 2] + arc
-    placed = rotate_y(points[..., None, :, :], cos, sin)  # (..., J, M, 3)
-    x, z = placed[..., 0], placed[..., 2]
+    # pose.rotate_y per sector, x and z apart: the height does not depend on the heading, and
+    # rotate_y's stacked (..., J, M, 3) result made the table several times slower to build.
+    x = cos * px + sin * pz  # (..., J, M)
+    z = cos * pz - sin * px
     shape = x.shape[:-1]
     y_lo = np.broadcast_to((points[..., 1] - pad[..., 1]).min(axis=-1)[..., None], shape)
     y_hi = np.broadcast_to((points[..., 1] + pad[..., 1]).max(axis=-1)[..., None], shape)
