@@ -519,10 +519,18 @@ def _fits(entries: list[tuple[int, np.ndarray, np.ndarray]], starts, room: np.nd
                        for _, p, _ in entries])  # (K, M, 3)
     pad = np.stack([np.concatenate([d, np.repeat(d[-1:], width - len(d), 0)])
                     for _, _, d in entries])
-    placed = g[None, :, None, :] + rotate_y(points[:, None], np.cos(heading)[None, :, None],
-                                            np.sin(heading)[None, :, None])  # (K, N, M, 3)
-    pad = pad[:, None]
-    return ((placed - pad >= 0) & (placed + pad <= room)).all(axis=(2, 3))
+    # Heights do not depend on the heading: one test per path and start. Horizontally the
+    # rotation of pose.rotate_y, x and z apart (K, N, M), which keeps this a fraction of the
+    # scheduler's construction.
+    fits = (g[None, :, 1] + (points[..., 1] - pad[..., 1]).min(axis=1)[:, None] >= 0) & (
+        g[None, :, 1] + (points[..., 1] + pad[..., 1]).max(axis=1)[:, None] <= room[1])
+    cos, sin = np.cos(heading)[None, :, None], np.sin(heading)[None, :, None]
+    px, pz = points[:, None, :, 0], points[:, None, :, 2]
+    for along, pad_along, axis in ((cos * px + sin * pz, pad[:, None, :, 0], 0),
+                                   (cos * pz - sin * px, pad[:, None, :, 2], 2)):
+        fits &= g[None, :, axis] + (along - pad_along).min(axis=2) >= 0
+        fits &= g[None, :, axis] + (along + pad_along).max(axis=2) <= room[axis]
+    return fits
 
 
 def _extent(entry: tuple[int, np.ndarray, np.ndarray]) -> float:
