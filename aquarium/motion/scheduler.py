@@ -45,16 +45,16 @@ from aquarium.motion.scheduler_database import (
 from aquarium.motion.scheduler_recovery import build_paths, find_orbits, recovery_move
 from aquarium.motion.scheduler_tank import (
     TankRule,
+    acceptance_rates,
     box_room,
     end_state,
     heading_sector,
     move_allowed,
     move_table,
-    rotate_y,
     sector_bounds,
 )
 from aquarium.motion.steering import STALL_FRAMES, PlanRequest, Steering
-from aquarium.pose import GX, GY, GZ, POSITION, RY, RZ
+from aquarium.pose import GX, GY, GZ, POSITION, RY, RZ, rotate_y
 from aquarium.tank import DEFAULT_TANK, Tank
 
 # G keeps this many body lengths off the glass, so the head stays in the water too.
@@ -62,6 +62,9 @@ WALL_MARGIN_BODY_LENGTHS = 0.3
 # Random picks per fish before the exhaustive search over all its successors (a pick is
 # allowed about one time in three in the benchmark's crowded tank, so 6 leave ~1 fish in 10).
 REJECTION_DRAWS = 6
+# Acceptance rates below this count as this (a move allowed from almost nowhere must not take
+# almost every choice where it is allowed).
+MIN_ACCEPTANCE = 0.05
 # Moves tested in the second round for a fish whose first draws all failed (see _choose_any).
 SEARCH_MOVES = 32
 START_TRIES = 200
@@ -69,7 +72,12 @@ START_TRIES = 200
 START_AVOID_TRIES = 20
 # Candidates a seeking fish tests for clearance, best planned first (see _choose_steered).
 STEER_OPTIONS = 8
-# More moves a free fish whose picks are all blocked by other fish tests (see _clearest).
+# More moves a free fish whose picks are all blocked by other fish tests (see _clearest). A
+# blocked fish is nearly always already beside another when it chooses (5 in 6 blocked choices
+# at 30 fish overlap from their first frame), so what it needs is the move that leaves soonest.
+# More moves find it more often (10 fish of 0.2 m over 60 s, 5 seeds: mean overlap 1.61 % with
+# 24, 1.30 % with 96) but cost the window too much: 30 fish of 0.2 m took 27 ms a frame with
+# 64 against 10 ms with 24.
 BLOCKED_OPTIONS = 24
 # A free fish prefers moves that keep this much more than clear of the others (body lengths):
 # a move that only just clears leaves the next fish to choose no room.
@@ -164,9 +172,15 @@ class Scheduler:
                 f"it for ever); use a larger tank, smaller fish{no_scenery} or a library with "
                 "more turns"
             )
-        self.paths = build_paths(db, self.orbits)
+        self.paths = build_paths(db, self.orbits, room=room)
         self.bounds = sector_bounds(db, self.paths)
         self.rule = TankRule(db, self.successors, self.bounds)
+        # Free fish take each allowed move with weight 1 / (how often the rule allows it), so
+        # that, over the tank, every move is taken about as often as its source took it.
+        lower, upper = self._box(np.array([self.default_length]))
+        rates = acceptance_rates(self.rule, lower[0], upper[0],
+                                 self.default_length / db.body_length_m)
+        self.acceptance = np.maximum(rates, MIN_ACCEPTANCE)
         self.avoidance = Avoidance(db, tank.lower, tank.size) if avoidance else None
         self._crowd_tested = -1  # the last frame a crowd's choosers were tested
         self.frame_index = 0
@@ -409,8 +423,9 @@ class Scheduler:
         np.take(self.database.poses, self._row, axis=0, out=poses)
         x, y, z, ry = poses[:, GX], poses[:, GY], poses[:, GZ], poses[:, RY]
         a, b, c = self._scratch
-        # R_y: x' = cos x + sin z (into a), z' = cos z - sin x (into c), before either is
-        # overwritten; then scale and move to the origin.
+        # pose.rotate_y in place (this runs for every fish every frame): x' = cos x + sin z
+        # (into a), z' = cos z - sin x (into c), before either is overwritten; then scale and
+        # move to the origin.
         np.multiply(self.cos, x, out=a)
         np.multiply(self.sin, z, out=b)
         a += b
@@ -589,20 +604,27 @@ class Scheduler:
         one per round. Fish whose picks all fail go to a second round (:meth:`_choose_any`).
         """
         db = self.database
-        n = len(fish)
         first_member = db.state_start[state][:, None]
         counts = db.state_start[state + 1][:, None] - first_member
         # floor(u count) with u uniform in [0, 1) is uniform over 0..count-1 (and < count
         # in floating point).
-        draw = (self._uniform(fish, REJECTION_DRAWS) * counts).astype(np.int64)
+        scaled = self._uniform(fish, REJECTION_DRAWS) * counts
+        draw = scaled.astype(np.int64)
         moves = db.state_moves[first_member + draw]  # (n, REJECTION_DRAWS)
         ok = self._candidates_allowed(fish, moves)
-        chosen = moves[np.arange(n), ok.argmax(axis=1)]
+        # Weighted order (Efraimidis-Spirakis keys u ** (1 / weight), weight 1 / acceptance):
+        # the first allowed draw is each one with probability proportional to its weight. The
+        # key's uniform is the draw's fractional part, independent of which move it picked.
+        key = np.where(ok, (scaled - draw) ** self.acceptance[moves], -1.0)
+        order = np.argsort(-key, axis=1, kind="stable")
+        moves = np.take_along_axis(moves, order, axis=1)
+        ok = np.take_along_axis(ok, order, axis=1)
+        chosen = moves[:, 0].copy()
         if self.avoidance is not None:
-            has = np.flatnonzero(ok.any(axis=1))
+            has = np.flatnonzero(ok[:, 0])
             if len(has):
-                # The draws are in random order, so the first clear allowed one is uniform
-                # over the clear allowed draws.
+                # In that order, the first clear allowed one is again weighted over the clear
+                # allowed draws.
                 chosen[has] = self._clearest(fish[has], np.where(ok[has], moves[has], -1),
                                              state[has])
         rest = np.flatnonzero(~ok.any(axis=1))

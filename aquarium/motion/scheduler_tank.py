@@ -48,9 +48,9 @@ from aquarium.motion.scheduler_database import (
     move_mirrored,
     move_segment,
 )
-from aquarium.pose import wrap_angle
+from aquarium.pose import rotate_y, wrap_angle
 
-if TYPE_CHECKING:  # the recovery module builds on rotate_y from here
+if TYPE_CHECKING:  # the recovery module builds on this one
     from aquarium.motion.scheduler_recovery import RecoveryPaths
 
 # 2 degree sectors: the box of a point 0.8 m away (a fast fish's whole recovery path) grows by
@@ -65,13 +65,6 @@ def heading_sector(heading: np.ndarray, n_sectors: int = N_SECTORS) -> np.ndarra
     # angle (numpy's float remainder is slow) and needs no clipping.
     u = np.floor(np.multiply(heading, n_sectors / (2 * np.pi)) + n_sectors / 2)
     return u.astype(np.int64) % n_sectors
-
-
-def rotate_y(points: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
-    """``R_y(h) @ p`` for points (..., 3) given cos h and sin h broadcastable to (...)."""
-    x, y, z = points[..., 0], points[..., 1], points[..., 2]
-    rx, rz = cos * x + sin * z, cos * z - sin * x
-    return np.stack([rx, np.broadcast_to(y, rx.shape), rz], axis=-1)
 
 
 def end_state(
@@ -139,7 +132,8 @@ def _sector_boxes(points: np.ndarray, pad: np.ndarray, n_sectors: int):
     px, pz = points[..., None, :, 0], points[..., None, :, 2]  # (..., 1, M)
     arc = 2 * np.hypot(px, pz) * np.sin(delta / 4)
     grow_x, grow_z = pad[..., None, :, 0] + arc, pad[..., None, :, 2] + arc
-    # rotate_y per sector, x and z apart: the height does not depend on the heading.
+    # pose.rotate_y per sector, x and z apart: the height does not depend on the heading, and
+    # rotate_y's stacked (..., J, M, 3) result made the table several times slower to build.
     x = cos * px + sin * pz  # (..., J, M)
     z = cos * pz - sin * px
     shape = x.shape[:-1]
@@ -293,3 +287,29 @@ class TankRule:
         """All moves (n, W) of joint states ``state`` (n,) (padded -1) and the rule (n, W)."""
         options = self.successors[state]
         return options, self.allowed(lower, upper, scale, start, heading, options)
+
+
+# Seeded starts over which acceptance_rates averages, and how many are tested at once.
+ACCEPTANCE_STARTS = 1024
+ACCEPTANCE_CHUNK = 128
+
+
+def acceptance_rates(rule: TankRule, lower: np.ndarray, upper: np.ndarray,
+                     scale: float) -> np.ndarray:
+    """(2 C,) float64: the fraction of starts (G uniform in the box [lower, upper] (3,) m,
+    heading uniform; seeded) from which each move passes the tank rule, for a fish of
+    ``scale``. Moves that travel far, or end in states whose recovery paths are large, are
+    allowed less often: a uniform choice among allowed moves then takes them less often than
+    the source did."""
+    rng = np.random.default_rng(0)
+    moves = np.arange(2 * rule.database.n_segments, dtype=np.int64)
+    passed = np.zeros(len(moves))
+    for first in range(0, ACCEPTANCE_STARTS, ACCEPTANCE_CHUNK):
+        n = min(ACCEPTANCE_CHUNK, ACCEPTANCE_STARTS - first)
+        start = lower + rng.uniform(0.0, 1.0, (n, 3)) * (upper - lower)
+        heading = rng.uniform(-np.pi, np.pi, n)
+        ok = rule.allowed(np.broadcast_to(lower, (n, 3)), np.broadcast_to(upper, (n, 3)),
+                          np.full(n, scale), start, heading,
+                          np.broadcast_to(moves, (n, len(moves))))
+        passed += ok.sum(axis=0)
+    return passed / ACCEPTANCE_STARTS
