@@ -166,7 +166,8 @@ class AquariumApp:
         self.imgui_input.feed(events)
         imgui.new_frame()
         io = imgui.get_io()
-        self.camera.inset_left = self._panel_inset(size)
+        inset = self._panel_inset(size)
+        self.camera.inset_left = inset
         self.controls.handle(events, io.want_capture_mouse, io.want_capture_keyboard)
         if self.options.orbit_per_frame:
             self.camera.orbit(self.options.orbit_per_frame)
@@ -177,7 +178,8 @@ class AquariumApp:
         # undrawn (the panel's rectangle is last frame's: it only moves when it is collapsed
         # or the window is resized, and either shows at most one frame late).
         capturing = self._screenshot_pending or self.recorder is not None
-        visible = None if capturing or self.ui.panel_in_screenshot else self._beside_panel(size)
+        visible = (None if capturing or self.ui.panel_in_screenshot
+                   else beside_panel(inset, size))
         self._draw_scene(size, visible)
         # The rasteriser draws the scene on its threads while the panel is laid out.
         self.window.flush()
@@ -220,14 +222,6 @@ class AquariumApp:
             if x0 > 0 or y0 > 0 or y1 < window[1]:
                 return 0
         return min(int(right * size[0] / window[0]), size[0])  # pixels fully under it
-
-    def _beside_panel(self, size: tuple[int, int]) -> tuple[int, int, int, int] | None:
-        """The 3D view's pixels right of the panel (GL x, y, width, height); None: the whole
-        view is seen."""
-        left = self._panel_inset(size)
-        if left == 0 or left >= size[0]:
-            return None
-        return (left, 0, size[0] - left, size[1])
 
     def _finish_gl(self) -> None:
         if self.options.profile:
@@ -426,3 +420,11 @@ class AquariumApp:
             implot.destroy_context()
             imgui.destroy_context()
             self.window.close()
+
+
+def beside_panel(inset: int, size: tuple[int, int]) -> tuple[int, int, int, int] | None:
+    """The pixels of a framebuffer of ``size`` right of a panel covering its left ``inset``
+    pixels (GL x, y, width, height); None: the whole view is seen."""
+    if inset == 0 or inset >= size[0]:
+        return None
+    return (inset, 0, size[0] - inset, size[1])
