@@ -20,6 +20,7 @@ import cv2
 import numpy as np
 import pytest
 
+from aquarium.app.panel_cache import REFRESH_S
 from aquarium.pose import read_poses, track_by_fish
 from aquarium.tank import DEFAULT_TANK
 from aquarium.views import OrthoView
@@ -89,6 +90,9 @@ def test_a_drag_orbits_and_selects_nothing(display, tmp_path):
     assert result["pitch_change"] == pytest.approx(40 * 0.006, abs=4 * 0.006)
     assert result["mode_after_3"] == "front"
     assert result["target_after_resize"] == [640, 400]  # drawn at the new framebuffer size
+    # Idle, the panel's kept pixels are redrawn once per REFRESH_S at most (the first of
+    # them may fall due at once).
+    assert result["idle_redraws"] <= result["idle_seconds"] / REFRESH_S + 1
 
 
 def test_screenshot_video_and_pose_log(display, tmp_path):

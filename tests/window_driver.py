@@ -162,6 +162,11 @@ def drag_orbits(out: Path) -> dict:
     xdotool("windowsize", driver.window, "640", "400")
     driver.pump(4)
     result["target_after_resize"] = list(app.target.size)
+    # Idle: no input reaches the window, so the panel is redrawn only as time passes.
+    before, started = app.panel_cache.redraws, time.perf_counter()
+    driver.pump(20)
+    result["idle_redraws"] = app.panel_cache.redraws - before
+    result["idle_seconds"] = time.perf_counter() - started
     driver.close()
     return result
 

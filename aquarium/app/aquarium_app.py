@@ -11,7 +11,9 @@ One frame, in order (the loop of imgui-bundle's backend examples):
    The commands are flushed, so a software rasteriser draws them on its threads while:
 5. the panel is laid out (on the CPU); it returns commands, carried out here (they show from
    the next frame on).
-6. The target is copied into the window, ImGui draws on top, and the window is swapped.
+6. The target is copied into the window, ImGui draws on top (the docked panel from its kept
+   pixels, redrawn a few times a second or when the user acts: ``panel_cache``), and the
+   window is swapped.
 
 The panel is opaque and covers the window's left edge, so outside captures the scene and the
 copy skip the pixels under it (on llvmpipe every pixel costs).
@@ -43,6 +45,7 @@ from aquarium.app.panel import (
     draw_panel,
     opaque_panel_style,
 )
+from aquarium.app.panel_cache import PanelCache, split_panel_lists
 from aquarium.app.picking import Picker
 from aquarium.app.placement import PlacementPlane
 from aquarium.app.simulation import Simulation
@@ -124,6 +127,7 @@ class AquariumApp:
         opaque_panel_style()
         self.imgui_input = ImGuiInput(io)
         self.imgui_renderer = ImGuiRenderer(self.ctx)
+        self.panel_cache = PanelCache(self.ctx, self.imgui_renderer, self.present)
         self.controls = Controls(self)
 
     # -- the loop --------------------------------------------------------------------------
@@ -191,8 +195,9 @@ class AquariumApp:
             self.execute(command)
         self._draw_labels(size)
         imgui.render()
+        draw_data = imgui.get_draw_data()
         if self.ui.panel_in_screenshot:
-            self.imgui_renderer.render(imgui.get_draw_data(), self.target.framebuffer)
+            self.imgui_renderer.render(draw_data, self.target.framebuffer)
         self._capture()
         self._finish_gl()
         t4 = time.perf_counter()
@@ -200,7 +205,7 @@ class AquariumApp:
         self._finish_gl()
         t5 = time.perf_counter()
         if not self.ui.panel_in_screenshot:
-            self.imgui_renderer.render(imgui.get_draw_data(), self.ctx.screen)
+            self._draw_ui(draw_data, size, inset, acted=bool(events))
             self._finish_gl()
         t6 = time.perf_counter()
         self.window.swap()
@@ -208,6 +213,21 @@ class AquariumApp:
         t7 = time.perf_counter()
         self._update_stats(wall_seconds, t1 - t0 + t4 - t3 + t6 - t5, t2 - t1, t3 - t2,
                            t5 - t4 + t7 - t6)
+
+    def _draw_ui(self, draw_data, size: tuple[int, int], inset: int, acted: bool) -> None:
+        """ImGui over the copied scene in the window: a panel docked over the left ``inset``
+        pixels from its kept pixels (redrawn when due, :mod:`aquarium.app.panel_cache`),
+        everything else live."""
+        if inset == 0:  # collapsed to its title bar: little to keep
+            self.imgui_renderer.render(draw_data, self.ctx.screen)
+            self.panel_cache.forget()
+            return
+        panel, rest = split_panel_lists(draw_data)
+        now, key = time.perf_counter(), (size, inset)
+        if self.panel_cache.due(now, acted, key):
+            self.panel_cache.redraw(draw_data, panel, size, now, key)
+        self.panel_cache.draw(self.ctx.screen, (0, 0, inset, size[1]))
+        self.imgui_renderer.render(draw_data, self.ctx.screen, rest)
 
     def _panel_inset(self, size: tuple[int, int]) -> int:
         """How many framebuffer pixels at the left the panel covers from top to bottom (0
@@ -412,6 +432,7 @@ class AquariumApp:
                 print(f"poses: {self.options.record_poses} ({rows} rows)", flush=True)
         finally:
             self.picker.release()
+            self.panel_cache.release()
             self.imgui_renderer.release()
             if self.target is not None:
                 self.target.release()

@@ -250,9 +250,10 @@ class ImGuiRenderer:
 
     # -- drawing ---------------------------------------------------------------------------
 
-    def render(self, draw_data, framebuffer: moderngl.Framebuffer) -> None:
+    def render(self, draw_data, framebuffer: moderngl.Framebuffer, draw_lists=None) -> None:
         """Draw ``draw_data`` (after ``imgui.render()``) into ``framebuffer`` on top of what
-        it holds.
+        it holds; only ``draw_lists`` (some of ``draw_data.cmd_lists``, in their order) when
+        given. The texture requests of ``draw_data`` are carried out either way.
 
         The framebuffer's pixel size is the draw data's display size times its framebuffer
         scale. Only colour attachment 0 is written (never depth or an ID attachment). The
@@ -265,7 +266,8 @@ class ImGuiRenderer:
         scale_x, scale_y = draw_data.framebuffer_scale
         width = int(draw_data.display_size.x * scale_x)
         height = int(draw_data.display_size.y * scale_y)
-        if width <= 0 or height <= 0 or draw_data.total_idx_count == 0:
+        lists = draw_data.cmd_lists if draw_lists is None else draw_lists
+        if width <= 0 or height <= 0 or not any(d.idx_buffer.size() for d in lists):
             return
         pos_x, pos_y = draw_data.display_pos
         for program in (self.program, self.untextured_program):
@@ -284,7 +286,7 @@ class ImGuiRenderer:
                 self.ctx.blend_func = _BLEND_FUNC
                 self.ctx.blend_equation = moderngl.FUNC_ADD
                 framebuffer.viewport = (0, 0, width, height)
-                for draw_list in draw_data.cmd_lists:
+                for draw_list in lists:
                     self._draw_list(draw_list, framebuffer, (pos_x, pos_y), (scale_x, scale_y),
                                     height, atlas, (white.x, white.y))
         finally:
