@@ -22,6 +22,8 @@ from aquarium.pose import A0, A3, GX, RY, RZ
 
 PANEL_WIDTH = 330  # window pixels
 PANEL_TITLE = "Aquarium"  # the ImGui window's name: its draw lists are owned by it
+# Combined once: an enum flag's "|" costs microseconds of Python every frame.
+_PANEL_FLAGS = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize
 PLOT_HEIGHT = 110
 FISH_SLIDER_MAX = 1000  # the slider's range; more can be typed (ctrl+click)
 # The scene's features the panel toggles: (SceneFeatures field, checkbox label).
@@ -76,11 +78,10 @@ def draw_panel(ui: UiState, sim: Simulation, stats: FrameStats, camera_mode: str
     commands: list[Command] = []
     imgui.set_next_window_pos((0, 0), imgui.Cond_.always)
     imgui.set_next_window_size((PANEL_WIDTH, display_height), imgui.Cond_.always)
-    flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize
     # No border: its anti-aliased edge would spill a pixel past the panel onto the scene,
     # outside the pixels the panel cache keeps.
     imgui.push_style_var(imgui.StyleVar_.window_border_size, 0.0)
-    expanded, _ = imgui.begin(PANEL_TITLE, None, flags)
+    expanded, _ = imgui.begin(PANEL_TITLE, None, _PANEL_FLAGS)
     imgui.pop_style_var()
     (x, y), (width, height) = imgui.get_window_pos(), imgui.get_window_size()
     ui.panel_rect = (x, y, x + width, y + height)

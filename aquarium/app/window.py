@@ -80,6 +80,10 @@ class Window:
             self.close()
             raise AquariumError(f"OpenGL {version} is older than 3.3; {NO_WINDOW_HINT}")
         self.events = EventQueue()
+        # Kept from glfw's size callbacks: asking glfw is a round trip to the X server
+        # (XGetWindowAttributes), several times a frame.
+        self._framebuffer_size = self._ask(glfw.get_framebuffer_size)
+        self._window_size = self._ask(glfw.get_window_size)
         self._install_callbacks()
 
     # -- callbacks: record only ------------------------------------------------------------
@@ -96,8 +100,20 @@ class Window:
             h, lambda _w, key, _scancode, action, mods: submit(
                 Key(key, action != glfw.RELEASE, action == glfw.REPEAT, mods)))
         glfw.set_char_callback(h, lambda _w, codepoint: submit(Char(codepoint)))
-        glfw.set_framebuffer_size_callback(h, lambda _w, w, hh: submit(Resize(w, hh)))
+        glfw.set_framebuffer_size_callback(h, self._on_framebuffer_size)
+        glfw.set_window_size_callback(h, self._on_window_size)
         glfw.set_window_focus_callback(h, lambda _w, focused: submit(Focus(bool(focused))))
+
+    def _on_framebuffer_size(self, _window, width: int, height: int) -> None:
+        self._framebuffer_size = (int(width), int(height))
+        self.events.submit(Resize(width, height))
+
+    def _on_window_size(self, _window, width: int, height: int) -> None:
+        self._window_size = (int(width), int(height))
+
+    def _ask(self, query) -> tuple[int, int]:
+        w, h = query(self.handle)
+        return int(w), int(h)
 
     def _mods(self) -> int:
         """The modifier bits held now (glfw's scroll callback does not pass them)."""
@@ -113,13 +129,13 @@ class Window:
 
     @property
     def framebuffer_size(self) -> tuple[int, int]:
-        w, h = glfw.get_framebuffer_size(self.handle)
-        return int(w), int(h)
+        """(width, height) pixels, as of the last :meth:`poll`."""
+        return self._framebuffer_size
 
     @property
     def window_size(self) -> tuple[int, int]:
-        w, h = glfw.get_window_size(self.handle)
-        return int(w), int(h)
+        """(width, height) screen coordinates, as of the last :meth:`poll`."""
+        return self._window_size
 
     @property
     def should_close(self) -> bool:
