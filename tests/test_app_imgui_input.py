@@ -174,3 +174,18 @@ def test_display_size_scale_and_time_step(feeder):
     assert io.delta_time == pytest.approx(0.02)
     feeder.set_display((640, 360), (1280, 720), 0.0)  # two frames within the clock's tick
     assert io.delta_time > 0
+
+
+def test_input_stays_pending_until_imgui_has_seen_all_of_it(feeder):
+    # A move, press and release in one batch: the press waits a frame (held), and ImGui's
+    # queue hands it the press and the release in frames of their own; a window that skips
+    # ImGui's frames while nothing is pending must not skip these.
+    run_frame(feeder)
+    assert not feeder.pending
+    clicked, frames = run_frame(feeder, click(*INSIDE)), 1
+    while feeder.pending and frames < 10:
+        clicked |= run_frame(feeder)
+        frames += 1
+    assert not feeder.pending
+    assert clicked  # every event was seen: the button was pressed and released
+    assert frames >= 3  # the move, the press and the release each took a frame

@@ -15,6 +15,10 @@ One frame, in order (the loop of imgui-bundle's backend examples):
    pixels, redrawn a few times a second or when the user acts: ``panel_cache``), and the
    window is swapped.
 
+Steps 2 and 5 are ImGui's frame; it runs only when something it shows can have changed (input,
+a new view or size, or a tenth of a second), otherwise the window shows the kept panel and
+ImGui's last labels.
+
 The panel is opaque and covers the window's left edge, so outside captures the scene and the
 copy skip the pixels under it (on llvmpipe every pixel costs).
 
@@ -119,6 +123,8 @@ class AquariumApp:
         self._screenshot_pending = False  # P or the button: written after this frame's draw
         self._looks_key: tuple | None = None
         self._drawn_poses = np.zeros((0, 9))
+        self._draw_data = None  # ImGui's last, drawn again on frames without a layout
+        self._ui_seconds = 0.0  # wall time since ImGui's last frame
 
         imgui.create_context()
         implot.create_context()
@@ -166,22 +172,34 @@ class AquariumApp:
             self.sim.update(wall_seconds)
             time.sleep(MINIMISED_SLEEP_S)
             return
-        self.imgui_input.set_display(self.window.window_size, size, wall_seconds)
-        self.imgui_input.feed(events)
-        imgui.new_frame()
-        io = imgui.get_io()
         inset = self._panel_inset(size)
         self.camera.inset_left = inset
-        self.controls.handle(events, io.want_capture_mouse, io.want_capture_keyboard)
         if self.options.orbit_per_frame:
             self.camera.orbit(self.options.orbit_per_frame)
+        capturing = self._screenshot_pending or self.recorder is not None
+        # ImGui's frame (layout and the panel's pixels) only when something it shows can have
+        # changed (``panel_cache``); otherwise the window shows the kept panel and last
+        # frame's labels, and the events are none, so there is nothing to capture.
+        self._ui_seconds += wall_seconds
+        now, ui_key = time.perf_counter(), self._ui_key(size, inset)
+        lay_out = (self._draw_data is None or inset == 0 or self.ui.panel_in_screenshot
+                   or self.panel_cache.due(now, bool(events) or self.imgui_input.pending,
+                                           ui_key))
+        wants_mouse = wants_keyboard = False
+        if lay_out:
+            self.imgui_input.set_display(self.window.window_size, size, self._ui_seconds)
+            self._ui_seconds = 0.0
+            self.imgui_input.feed(events)
+            imgui.new_frame()
+            io = imgui.get_io()
+            wants_mouse, wants_keyboard = io.want_capture_mouse, io.want_capture_keyboard
+        self.controls.handle(events, wants_mouse, wants_keyboard)
         t1 = time.perf_counter()
         self.sim.update(wall_seconds)
         t2 = time.perf_counter()
         # A capture reads the whole 3D view; otherwise what the opaque panel covers is left
         # undrawn (the panel's rectangle is last frame's: it only moves when it is collapsed
         # or the window is resized, and either shows at most one frame late).
-        capturing = self._screenshot_pending or self.recorder is not None
         visible = (None if capturing or self.ui.panel_in_screenshot
                    else beside_panel(inset, size))
         self._draw_scene(size, visible)
@@ -189,15 +207,17 @@ class AquariumApp:
         self.window.flush()
         self._finish_gl()
         t3 = time.perf_counter()
-        commands = draw_panel(self.ui, self.sim, self.stats, self.camera.mode,
-                              self.options.library_path, io.display_size[1])
-        for command in commands:
-            self.execute(command)
-        self._draw_labels(size)
-        imgui.render()
-        draw_data = imgui.get_draw_data()
-        if self.ui.panel_in_screenshot:
-            self.imgui_renderer.render(draw_data, self.target.framebuffer)
+        if lay_out:
+            commands = draw_panel(self.ui, self.sim, self.stats, self.camera.mode,
+                                  self.options.library_path, io.display_size[1])
+            for command in commands:
+                self.execute(command)
+            self._draw_labels(size)
+            imgui.render()
+            # Valid until the next new_frame: frames without one draw it again.
+            self._draw_data = imgui.get_draw_data()
+            if self.ui.panel_in_screenshot:
+                self.imgui_renderer.render(self._draw_data, self.target.framebuffer)
         self._capture()
         self._finish_gl()
         t4 = time.perf_counter()
@@ -205,7 +225,7 @@ class AquariumApp:
         self._finish_gl()
         t5 = time.perf_counter()
         if not self.ui.panel_in_screenshot:
-            self._draw_ui(draw_data, size, inset, acted=bool(events))
+            self._draw_ui(self._draw_data, size, inset, (now, ui_key) if lay_out else None)
             self._finish_gl()
         t6 = time.perf_counter()
         self.window.swap()
@@ -214,20 +234,31 @@ class AquariumApp:
         self._update_stats(wall_seconds, t1 - t0 + t4 - t3 + t6 - t5, t2 - t1, t3 - t2,
                            t5 - t4 + t7 - t6)
 
-    def _draw_ui(self, draw_data, size: tuple[int, int], inset: int, acted: bool) -> None:
+    def _draw_ui(self, draw_data, size: tuple[int, int], inset: int,
+                 redraw: tuple[float, tuple] | None) -> None:
         """ImGui over the copied scene in the window: a panel docked over the left ``inset``
-        pixels from its kept pixels (redrawn when due, :mod:`aquarium.app.panel_cache`),
-        everything else live."""
+        pixels from its kept pixels (drawn anew when ``redraw`` gives the time and key of a
+        fresh layout, :mod:`aquarium.app.panel_cache`), everything else live."""
         if inset == 0:  # collapsed to its title bar: little to keep
             self.imgui_renderer.render(draw_data, self.ctx.screen)
             self.panel_cache.forget()
             return
         panel, rest = split_panel_lists(draw_data)
-        now, key = time.perf_counter(), (size, inset)
-        if self.panel_cache.due(now, acted, key):
-            self.panel_cache.redraw(draw_data, panel, size, now, key)
+        if redraw is not None:
+            self.panel_cache.redraw(draw_data, panel, size, *redraw)
         self.panel_cache.draw(self.ctx.screen, (0, 0, inset, size[1]))
         self.imgui_renderer.render(draw_data, self.ctx.screen, rest)
+
+    def _ui_key(self, size: tuple[int, int], inset: int) -> tuple:
+        """What ImGui's drawing depends on beyond its own state: the sizes, the panel's
+        place, the view (labels follow the markers), the selected fish's queue and whether
+        it records."""
+        selected = self.ui.selected
+        queued = (len(self.sim.scheduler.queued_points(selected))
+                  if selected is not None and selected < self.sim.n_fish else 0)
+        return (size, self.window.window_size, inset,
+                self.camera.camera(size).view_projection.tobytes(), selected, queued,
+                self.recorder is None)
 
     def _panel_inset(self, size: tuple[int, int]) -> int:
         """How many framebuffer pixels at the left the panel covers from top to bottom (0

@@ -102,6 +102,13 @@ class ImGuiInput:
         self._held: list[Event] = []
         self._pointer: tuple[float, float] | None = None
 
+    @property
+    def pending(self) -> bool:
+        """Input ImGui has yet to see: events held for the next frame (see :meth:`feed`), or
+        left in ImGui's own queue, which hands one button change to each frame (its input
+        trickling), so a press and release fed together take two frames."""
+        return bool(self._held) or imgui.get_current_context().input_events_queue.size() > 0
+
     def set_display(
         self,
         window_size: tuple[int, int],

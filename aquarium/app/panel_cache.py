@@ -54,9 +54,9 @@ class PanelCache:
         self.redraws = 0  # how many times the panel was drawn (for tests and stats)
 
     def due(self, now: float, acted: bool, key: tuple) -> bool:
-        """Whether the panel must be redrawn at ``now`` (s, any monotonic clock): the user
-        ``acted`` this frame, what frames it (``key``: sizes, its rectangle) changed, or
-        :data:`REFRESH_S` passed."""
+        """Whether the panel must be laid out and redrawn at ``now`` (s, any monotonic
+        clock): the user ``acted`` this frame, what it depends on (``key``: sizes, its
+        rectangle, the view) changed, or :data:`REFRESH_S` passed."""
         return acted or key != self._key or now - self._drawn_at >= REFRESH_S
 
     def redraw(self, draw_data, panel_lists: list, size: tuple[int, int], now: float,
