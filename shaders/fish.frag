@@ -1,7 +1,8 @@
 #version 330 core
 // Fish skin: the fish's pattern (in surface parameters u, v), lit with diffuse, a wet
 // highlight and a faint rim, per pixel or (VERTEX_LIT) folded per vertex; with FINS defined,
-// the fins, lit per vertex and translucent (fish_vertex.glsl says what is done where).
+// the fins, lit per vertex and translucent (fish_vertex.glsl says what is done where); with
+// SELECTION_HALO, the selected fish's halo in one colour.
 #include "frame_block.glsl"
 #include "lighting.glsl"
 
@@ -28,12 +29,17 @@ flat in vec2 v_highlight;
 #endif
 #endif
 flat in int v_fish;
+#if defined(SELECTION_HALO)
+uniform vec4 u_halo_colour;
+#endif
 
 layout(location = 0) out vec4 out_colour;
 layout(location = 1) out int out_id;
 
 void main() {
-#if defined(FINS) && defined(FIN_DETAIL)
+#if defined(SELECTION_HALO)
+    out_colour = u_halo_colour;  // flat: a mark of the user's choice, not part of the scene
+#elif defined(FINS) && defined(FIN_DETAIL)
     // Rays run from the base to the outer edge (constant u); between them the membrane is
     // thinner, so clearer. The membrane thins out towards its free edge and its ends, so the
     // fin fades there instead of ending in a hard outline.

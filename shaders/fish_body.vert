@@ -18,6 +18,12 @@ in vec3 in_around;       // the point around v over the ring's centre, left and 
 in vec3 in_around_dv;    // what S_v takes around, likewise (m' v; m a quarter-turn on at poles)
 in vec2 in_uv;
 
+#if defined(SELECTION_HALO)
+// The selected fish's halo: the same surface pushed out along its normals by u_halo_m metres,
+// only its far side drawn (front faces culled), so it shows as a rim just outside the body.
+uniform float u_halo_m;
+#endif
+
 void main() {
     vec3 position = vec3(0.0);
     vec3 tangent_u = vec3(0.0);
@@ -33,5 +39,12 @@ void main() {
         tangent_u += in_along_du[i] * around;
         tangent_v += in_along_dv[i] * around_dv;
     }
+#if defined(SELECTION_HALO)
+    vec3 n = cross(tangent_u, tangent_v);
+    n = dot(n, n) > 1e-30 ? normalize(n) : vec3(0.0, 1.0, 0.0);
+    gl_Position = view_projection * vec4(position + u_halo_m * n, 1.0);
+    v_fish = in_fish;
+#else
     emit_vertex(position, tangent_u, tangent_v, in_uv);
+#endif
 }

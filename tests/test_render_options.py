@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
+import pytest
 
 from aquarium.render.appearance import fish_appearance
-from aquarium.render.cameras import OrthoCamera
+from aquarium.render.cameras import OrbitCamera, OrthoCamera
 from aquarium.render.context import RenderTarget
+from aquarium.render.selection_halo import HALO_COLOUR, HALO_PX
 from aquarium.render.tank_pass import GLASS_EDGE_COLOUR
 from aquarium.views import OrthoView
 
@@ -52,26 +55,54 @@ def test_take_keeps_each_fishs_looks_and_shares_the_patterns():
     assert picked.patterns is pool.patterns
     np.testing.assert_array_equal(picked.layer, pool.layer[[7, 2, 41]])
     np.testing.assert_array_equal(picked.tint, pool.tint[[7, 2, 41]])
-    lit = picked.highlighted(1, 1.5)
-    np.testing.assert_allclose(lit.tint[1], np.minimum(picked.tint[1] * 1.5, 4.0), rtol=1e-6)
-    np.testing.assert_array_equal(lit.tint[[0, 2]], picked.tint[[0, 2]])
 
 
-def test_highlight_brightens_only_the_selected_fish(ctx, scene):
-    camera = OrthoCamera(OrthoView("top", (320, 180), (0.0, 0.0), 600.0))
+@pytest.mark.parametrize("camera", [
+    OrthoCamera(OrthoView("top", (320, 180), (0.0, 0.0), 600.0)),
+    OrbitCamera.fit_tank((320, 180)),
+], ids=["top", "perspective"])
+def test_the_selected_fish_gets_a_rim_outside_its_body_and_nothing_else_changes(
+        ctx, scene, camera):
     poses = np.zeros((2, 9))
-    poses[:, 0] = [-0.2, 0.2]  # tails and snouts stay on their own side of col 160
+    poses[:, 0] = [-0.2, 0.2]  # tails and snouts stay on their own side of the middle
     poses[:, 1] = 0.2
-    pool = fish_appearance(2, seed=1)
-    scene.fish.set_appearance(pool)
+    poses[1, 5:] = np.radians([10.0, 15.0, 20.0, 25.0])  # bent: the rim follows the body
+    scene.set_fish_looks(2, seed=1)
+    empty = render(ctx, scene, camera)
     plain = render(ctx, scene, camera, poses)
-    patterns_texture = scene.fish.patterns
-    scene.fish.set_appearance(pool.highlighted(1, 1.6))
-    assert scene.fish.patterns is patterns_texture  # only the per-fish rows were rewritten
-    lit = render(ctx, scene, camera, poses)
-    left, right = slice(0, 160), slice(160, 320)
-    assert np.array_equal(plain[:, left], lit[:, left])
-    assert lit[:, right].sum() > plain[:, right].sum()
+    bodies = render_bodies(ctx, scene, camera, poses)
+    scene.selected = 1
+    try:
+        marked = render(ctx, scene, camera, poses)
+    finally:
+        scene.selected = None
+    body = np.any(bodies != empty, axis=-1)
+    fins = np.any(plain != bodies, axis=-1)
+    changed = np.any(marked != plain, axis=-1)
+    width = camera.size[0]
+    assert not changed[:, : width // 2].any()  # the other fish is untouched
+    assert not (changed & body).any()  # so is every pixel of the selected fish's body
+    # The rim hugs the body: every changed pixel lies within the halo's width (plus the
+    # pixel a rasterised edge can round by) of the body; outside the translucent fins (which
+    # show it through them) it has the halo's colour.
+    reach = int(np.ceil(HALO_PX)) + 1
+    kernel = np.ones((2 * reach + 1, 2 * reach + 1), np.uint8)
+    near = cv2.dilate(body.astype(np.uint8), kernel).astype(bool)
+    assert not (changed & ~near).any()
+    outline = body & ~cv2.erode(body.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+    rim = changed & ~fins
+    assert rim.sum() > 0.5 * HALO_PX * outline[:, width // 2:].sum()  # most of the way round
+    halo = np.round(np.asarray(HALO_COLOUR[:3]) * 255)
+    np.testing.assert_array_equal(marked[rim], np.broadcast_to(halo, marked[rim].shape))
+
+
+def render_bodies(ctx, scene, camera, poses) -> np.ndarray:
+    """The picture with the fish's bodies alone (no fins), nothing selected."""
+    draw_fins, scene.fish.draw_fins = scene.fish.draw_fins, lambda: None
+    try:
+        return render(ctx, scene, camera, poses)
+    finally:
+        scene.fish.draw_fins = draw_fins
 
 
 def test_a_fish_absent_from_a_frame_is_not_drawn(ctx, scene):

@@ -67,7 +67,6 @@ from aquarium.tank import DEFAULT_TANK, Tank
 
 MINIMISED_SLEEP_S = 0.05  # a minimised window polls at 20 Hz instead of spinning
 LOOK_POOL = 1024  # fish ids share the looks of id % LOOK_POOL
-HIGHLIGHT_GAIN = 1.6  # colour multiplier of the selected fish
 MARKER_SIZE_M = 0.014
 TARGET_COLOUR = (1.0, 0.85, 0.2, 1.0)
 QUEUED_COLOUR = (1.0, 0.55, 0.15, 1.0)
@@ -313,13 +312,11 @@ class AquariumApp:
         return (self.sim.frame - 1 + fraction) / clock.fps
 
     def _update_looks(self) -> None:
-        key = (self.sim.roster, self.ui.selected)
+        self.scene.selected = self.ui.selected  # its halo
+        key = self.sim.roster
         if key == self._looks_key or not self.sim.n_fish:
             return
-        looks = self.looks_pool.take(self.sim.fish_ids % LOOK_POOL)
-        if self.ui.selected is not None:
-            looks = looks.highlighted(self.ui.selected, HIGHLIGHT_GAIN)
-        self.scene.fish.set_appearance(looks)
+        self.scene.fish.set_appearance(self.looks_pool.take(self.sim.fish_ids % LOOK_POOL))
         self._looks_key = key
 
     def _draw_markers(self) -> None:

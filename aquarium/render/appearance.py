@@ -112,13 +112,6 @@ class FishAppearance:
         per_fish = ("layer", "mirror", "tint", "fin", "specular", "shininess", "variety")
         return replace(self, **{name: getattr(self, name)[indices] for name in per_fish})
 
-    def highlighted(self, index: int, gain: float) -> FishAppearance:
-        """A copy with fish ``index``'s colours multiplied by ``gain`` (the selected fish)."""
-        tint, fin = self.tint.copy(), self.fin.copy()
-        tint[index] = np.minimum(tint[index] * gain, 4.0)
-        fin[index, :3] = np.minimum(fin[index, :3] * gain, 1.0)
-        return replace(self, tint=tint, fin=fin)
-
     def info_rows(self) -> np.ndarray:
         """(K, 3, 4) float32 per-fish texels: (layer, mirror, specular, shininess),
         (fin rgba), (tint rgb, 0)."""

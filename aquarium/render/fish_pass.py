@@ -167,6 +167,7 @@ class FishPass:
         self.appearance: FishAppearance | None = None
         self._looks = np.zeros((0, INSTANCE_WIDTH), dtype=np.float32)
         self.present_rows = np.zeros(0, dtype=np.int32)  # fish of the last prepare, not absent
+        self.chosen_levels = np.zeros(0, dtype=np.int64)  # (K,) of the last prepare, -1 unseen
         self.triangles_drawn = 0
         self.fish_per_level = np.zeros(len(self.levels), dtype=np.int64)
         self.prepare_seconds = 0.0
@@ -228,6 +229,15 @@ class FishPass:
         looks[:, 9:12] = info[:, 2, :3]
         self._looks = looks
         self._apply_sheen()
+
+    @property
+    def instance_row_bytes(self) -> int:
+        """The bytes of one fish's instance row."""
+        return 4 * INSTANCE_WIDTH
+
+    def instance_row(self, index: int) -> np.ndarray:
+        """(INSTANCE_WIDTH,) float32: fish ``index``'s instance row (its looks)."""
+        return self._looks[index]
 
     def set_detail(self, detail: bool) -> None:
         """Fish up close on or off: rayed, soft-edged fins and a wet sheen."""
@@ -297,6 +307,7 @@ class FishPass:
         self.triangles_drawn = 0
         self.fish_per_level[:] = 0
         self.present_rows = np.zeros(0, dtype=np.int32)
+        self.chosen_levels = np.full(k, -1, dtype=np.int64)
         if k == 0:
             return
         if self.appearance is None or k > self.appearance.n_fish:
@@ -308,6 +319,7 @@ class FishPass:
             poses = np.where(absent[:, None], 0.0, poses)
         centres = poses[:, POSITION]
         levels = np.where(absent, -1, self.choose_levels(camera, centres, lengths))
+        self.chosen_levels = levels
         # Nearest first within a level: opaque bodies then hide what lies behind them before
         # it is shaded (early depth test); the blended fins go the other way, farthest first.
         order, starts = bin_by_level(levels, len(self.levels), camera.view_depth(centres))

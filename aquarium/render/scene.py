@@ -24,6 +24,7 @@ from aquarium.render.marker_pass import MarkerPass
 from aquarium.render.picture_cache import PictureCache
 from aquarium.render.scenery.layout import air_stone_position
 from aquarium.render.scenery.scenery_pass import SceneryPass
+from aquarium.render.selection_halo import SelectionHalo
 from aquarium.render.tank_pass import TankPass
 from aquarium.render.uniforms import FRAME
 from aquarium.render.water.caustics import FLOOR_STRENGTH, caustic_step, caustic_uniforms
@@ -85,6 +86,8 @@ class Scene:
         self.scenery = SceneryPass(ctx, tank, seed=seed)
         self.fish = FishPass(ctx, model if model is not None else FishModel())
         self.fish.set_detail(self.features.fish_detail)
+        self.halo = SelectionHalo(ctx, self.fish)
+        self.selected: int | None = None  # the fish (row of the poses drawn) with a halo
         self._contact_shadows: ContactShadowPass | None = None  # built on first use
         self.markers = MarkerPass(ctx)
         self.water = WaterLayer(
@@ -180,6 +183,9 @@ class Scene:
             fish.prepare(camera, poses, np.asarray(lengths, dtype=np.float64))
         else:
             fish.prepare(camera, np.zeros((0, 9)), np.zeros(0))
+        chosen = self.selected if poses is not None and self.selected is not None else None
+        self.halo.prepare(camera, chosen,
+                          None if chosen is None or chosen >= len(poses) else poses[chosen, :3])
         if self.features.plants:
             self.scenery.set_plant_motion(self.time_s, poses)
         floor_key = ((key[0], caustic_step(self.time_s)), key[1])  # (view, step), shape
@@ -249,8 +255,10 @@ class Scene:
         self._floor_picture.store(framebuffer, floor_key)
 
     def _draw_moving(self) -> None:
-        """What is drawn afresh every frame, opaque: fish bodies and plants."""
+        """What is drawn afresh every frame, opaque: fish bodies (and the selected one's
+        halo) and plants."""
         self.fish.draw_bodies()
+        self.halo.draw()
         if self.features.plants:
             self.scenery.draw_plants()
 
@@ -281,6 +289,7 @@ class Scene:
         self._floor_picture.release()
         self.tank_pass.release()
         self.scenery.release()
+        self.halo.release()
         self.fish.release()
         self.markers.release()
         self.water.release()
