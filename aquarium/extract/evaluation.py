@@ -6,6 +6,11 @@ least squares, and the normalised score a user reads.
   point to the nearest image edge, summed along the outline.
 - Residuals (for ``least_squares``): per outline point, the blob's signed distance (zero when
   the point lies on the blob's boundary) and ``sqrt(W)`` times the edge distance.
+- Midline residuals (top view, when the blob's skeleton is given): the distance from points
+  of the model's centre line to the skeleton, and from points of the skeleton to the model's
+  centre line. The outline residuals alone are one-sided (each model point wants to lie on
+  the blob's edge, wherever that is): a model wider than a larva's thin tail folds it back
+  along the head's edge, where every outline point finds an edge and the tail goes unseen.
 - Score: ``1 - IoU`` of model and blob, averaged over the views: 0 is a perfect overlap, 1 no
   overlap; it does not depend on the fish's size in pixels, so frames and videos compare.
 
@@ -26,6 +31,11 @@ from aquarium.views import OrthoView
 # texture draw edges inside the outline; with W = 1 they pulled the mid-body bends (test clips:
 # bend RMSE 7.7° at W = 1, 5° without edges but G twice as far off, 0.3 between).
 EDGE_WEIGHT = 0.3
+# A pixel of midline distance weighs as a pixel of outline distance: the midline's 2 x 12
+# points against the outline's ~50, enough to keep the model from folding, too few to pull it
+# off the outline where the skeleton wanders (a fin, a blob's bulge).
+MIDLINE_WEIGHT = 3.0
+MIDLINE_POINTS = 12
 
 
 @dataclass(frozen=True)
@@ -34,6 +44,8 @@ class ViewData:
 
     view: OrthoView
     observation: Observation
+    # (M, 2) frame pixels, evenly spaced: the blob's skeleton along the body (top view).
+    midline: np.ndarray | None = None
 
 
 def sample(image: np.ndarray, box: tuple[int, int, int, int], points: np.ndarray) -> np.ndarray:
@@ -66,7 +78,32 @@ def residuals(
         obs = data.observation
         parts.append(sample(obs.sdf, obs.box, points))
         parts.append(np.sqrt(EDGE_WEIGHT) * sample(obs.edges, obs.box, points))
+        if data.midline is not None:
+            matrix, offset = data.view.affine
+            centres = sections[..., 0, :] @ matrix.T + offset  # (K, S, 2)
+            parts.append(MIDLINE_WEIGHT * midline_gaps(centres, data.midline))
     return np.concatenate(parts, axis=1)
+
+
+def midline_gaps(centres: np.ndarray, skeleton: np.ndarray) -> np.ndarray:
+    """(K, 2 * MIDLINE_POINTS) pixels: the distances from :data:`MIDLINE_POINTS` points of
+    each model centre line (K, S, 2) to the skeleton polyline (M, 2) (its points evenly
+    spaced), then from as many of the skeleton's points to each centre line."""
+    picks = np.linspace(0, centres.shape[1] - 1, MIDLINE_POINTS).round().astype(int)
+    along = skeleton[np.linspace(0, len(skeleton) - 1, MIDLINE_POINTS).round().astype(int)]
+    to_skeleton = polyline_distance(centres[:, picks], skeleton[None])
+    to_model = polyline_distance(np.broadcast_to(along, (len(centres),) + along.shape), centres)
+    return np.concatenate([to_skeleton, to_model], axis=1)
+
+
+def polyline_distance(points: np.ndarray, polylines: np.ndarray) -> np.ndarray:
+    """Distances (K, N) from points (K, N, 2) to the polyline (K or 1, M, 2) of their row."""
+    a, b = polylines[:, None, :-1], polylines[:, None, 1:]  # (K, 1, M-1, 2)
+    ab = b - a
+    ap = points[:, :, None] - a  # (K, N, M-1, 2)
+    t = np.clip(np.sum(ap * ab, -1) / np.maximum(np.sum(ab * ab, -1), 1e-12), 0.0, 1.0)
+    gap = ap - t[..., None] * ab
+    return np.sqrt(np.min(np.sum(gap * gap, -1), axis=2))
 
 
 def model_masks(

@@ -98,11 +98,15 @@ def find_fish(
     pad: int = 12,
     prefer: np.ndarray | None = None,
     dark: bool = True,
+    water: tuple[int, int, int, int] | None = None,
 ) -> Observation | Lost:
     """The fish's blob in ``frame``: the one nearest ``near`` (2,) pixels, searched within
     ``reach`` pixels of it (the whole frame when either is None; then the blob nearest
     ``prefer`` (2,), else the largest). ``dark``: the fish is darker than the background
-    (else lighter); the other sign is a ghost of where the fish was, not the fish.
+    (else lighter); the other sign is a ghost of where the fish was, not the fish. ``water``
+    (x0, y0, x1, y1): the pixels where the fish can be (the tank's inside); nothing outside
+    counts (a wall mirrors a fish that swims along it, and the mirror image lies behind the
+    wall's inner face).
 
     Returns :class:`Lost` when no blob is large enough, when two comparable blobs compete,
     or when the fish touches the frame's edge (part of it is out of view).
@@ -119,6 +123,8 @@ def find_fish(
             return Lost("out of view")
     wx0, wy0, wx1, wy1 = window
     diff = contrast(frame[wy0:wy1, wx0:wx1], background[wy0:wy1, wx0:wx1], dark)
+    if water is not None:
+        diff = outside_zeroed(diff, water, (wx0, wy0))
     # Hysteresis: blobs of the low threshold that hold pixels above the high one, so a faint
     # tail stays attached to its darker head.
     binary = (diff > max(MIN_LOW, round(LOW_SHARE * threshold))).astype(np.uint8)
@@ -146,7 +152,7 @@ def find_fish(
         if cut.any():
             # A blob runs out of the search window: look again in the whole frame.
             return find_fish(frame, background, threshold, None, None, expected_area, pad,
-                             near, dark)
+                             near, dark, water)
     chosen = candidates[order[0]]
     area = int(stats[chosen, cv2.CC_STAT_AREA])
     rivals = stats[candidates[order[1:]], cv2.CC_STAT_AREA] >= RIVAL_AREA * area
@@ -169,7 +175,8 @@ def find_fish(
     mask[iy0 - y0 : iy1 - y0, ix0 - x0 : ix1 - x0] = (
         labels[iy0 - wy0 : iy1 - wy0, ix0 - wx0 : ix1 - wx0] == chosen
     )
-    mask = half_contrast(contrast(frame[y0:y1, x0:x1], background[y0:y1, x0:x1], dark), mask)
+    diff = contrast(frame[y0:y1, x0:x1], background[y0:y1, x0:x1], dark)
+    mask = half_contrast(diff if water is None else outside_zeroed(diff, water, (x0, y0)), mask)
     return Observation(
         box=box,
         mask=mask,
@@ -178,6 +185,20 @@ def find_fish(
         area=area,
         centroid=centres[order[0]],
     )
+
+
+def outside_zeroed(
+    image: np.ndarray, region: tuple[int, int, int, int], origin: tuple[int, int]
+) -> np.ndarray:
+    """A copy of ``image`` (h, w), whose pixel (0, 0) is the frame's ``origin`` (col, row),
+    with 0 outside the frame's ``region`` (x0, y0, x1, y1)."""
+    out = np.zeros_like(image)
+    h, w = image.shape
+    x0, y0 = max(region[0] - origin[0], 0), max(region[1] - origin[1], 0)
+    x1, y1 = min(region[2] - origin[0], w), min(region[3] - origin[1], h)
+    if x1 > x0 and y1 > y0:
+        out[y0:y1, x0:x1] = image[y0:y1, x0:x1]
+    return out
 
 
 def half_contrast(diff: np.ndarray, blob: np.ndarray) -> np.ndarray:

@@ -27,7 +27,7 @@ from aquarium.body.skeleton import joint_positions
 from aquarium.errors import AquariumError
 from aquarium.extract import bodyfit, midline
 from aquarium.extract.calibration import Calibration
-from aquarium.extract.evaluation import ViewData, residuals, score
+from aquarium.extract.evaluation import ViewData, midline_gaps, residuals, score
 from aquarium.extract.foreground import (
     Lost,
     Observation,
@@ -52,7 +52,15 @@ from aquarium.views import OrthoView
 BACKGROUND_SAMPLES = 25
 ACQUIRE_FRAMES = 10  # no fish in this many first frames: the input is refused
 MOTION_GAIN = 4  # a frame's blob motion times this votes for the head end (a few frames' worth)
-POOR_SCORE = 0.45  # 1 - IoU above which a fit is re-acquired from the skeleton
+# A fit whose joints lie further than this share of the body length from the top blob's
+# skeleton is started again from the skeleton (see _Track.follow_skeleton).
+STRAY_SHARE = 0.08
+# A fit that overlaps the blobs this well (1 - IoU) is checked against the skeleton only every
+# HEAD_CHECK_EVERY frames (a skeleton costs a few ms): on ground truth 99 % of the frames fit
+# better; on the real larva, whose faint tail the model overlaps poorly, 1 % do.
+CHECKED_SCORE = 0.25
+HEAD_CHECK_EVERY = 4
+BODY_STEP = 1 / 20  # of the body length: the spacing of the skeleton's points in the fit
 # The blob is searched within this many body lengths of the predicted G: the fish reaches
 # 0.96 L behind it (5/7 L to joint 7, then the caudal fin), and moves by a frame's swim. (At
 # 0.9 the window cut the tail fin of about every other frame, and each such frame was searched
@@ -62,11 +70,11 @@ FLIP_WINDOW = 12  # frames over which a run's motion is checked for swimming tai
 FLIP_DISTANCE = 0.5  # body lengths moved tail first over the window that reveal a flip
 SMOOTH_WINDOW, SMOOTH_ORDER = 5, 3
 CONFIDENT_VOTE = 0.5  # a width vote this strong settles which end is the head
-HEAD_CHECK_EVERY = 4  # frames of a run between width votes (a skeleton costs ~2 ms)
 FLIP_TOLERANCE = 0.1  # a turned-round fit may score this much worse and still be taken
 # ... and more so when the width vote asks for it: a body calibrated on a larva (big head,
 # faint tail) overlaps nearly as well either way round.
 HEAD_END_TOLERANCE = 0.3
+WATER_MARGIN_PX = 3  # pixels beyond the calibrated walls where the fish may still show
 CALIBRATION_PERCENTILE = 75  # of the calibration candidates' body lengths (calibration_pair)
 
 
@@ -128,10 +136,11 @@ class _View:
     background: np.ndarray | None = None
     threshold: int = 0
     dark: bool = True
+    water: tuple[int, int, int, int] | None = None  # the tank's inside in this view's pixels
 
     def observe(self, frame, near=None, reach=None, area=None) -> Observation | Lost:
         return find_fish(frame, self.background, self.threshold, near, reach, area,
-                         dark=self.dark)
+                         dark=self.dark, water=self.water)
 
 
 def open_views(
@@ -144,6 +153,8 @@ def open_views(
         if calibration.side is None:
             raise AquariumError(f"{side}: the calibration has no side view for it")
         views.append(_View("side", VideoReader(side), calibration.side))
+    for v in views:
+        v.water = water_region(v.view, calibration.tank)
     for v in views:
         if tuple(v.reader.size) != tuple(v.view.size):
             raise AquariumError(
@@ -162,6 +173,15 @@ def open_views(
                 f"using the first {min(a.n_frames, b.n_frames)}"
             )
     return views[0], (views[1] if len(views) == 2 else None), warnings
+
+
+def water_region(view: OrthoView, tank) -> tuple[int, int, int, int]:
+    """The tank's inside (x0, y0, x1, y1) in ``view``'s pixels, grown by
+    :data:`WATER_MARGIN_PX` (walls read off a frame are good to a few pixels)."""
+    corners = view.project(np.array([tank.lower, tank.upper]))
+    low = np.floor(corners.min(axis=0)).astype(int) - WATER_MARGIN_PX
+    high = np.ceil(corners.max(axis=0)).astype(int) + WATER_MARGIN_PX
+    return int(low[0]), int(low[1]), int(high[0]), int(high[1])
 
 
 class _Fitter:
@@ -224,8 +244,11 @@ class _Fitter:
     def length_px(self) -> float:
         return self.shape.length * self.top.view.pixels_per_metre
 
-    def views(self, obs_top: Observation, obs_side: Observation | None) -> list[ViewData]:
-        out = [ViewData(self.top.view, obs_top)]
+    def views(
+        self, obs_top: Observation, obs_side: Observation | None, body: np.ndarray | None = None
+    ) -> list[ViewData]:
+        """The views' data; ``body`` (P, 2) the top blob's skeleton along the body."""
+        out = [ViewData(self.top.view, obs_top, body)]
         if obs_side is not None:
             out.append(ViewData(self.side.view, obs_side))
         return out
@@ -293,6 +316,15 @@ class _Fitter:
         path = midline.skeleton_path(obs.mask)
         widths = midline.widths_along(obs.mask, path)
         return path + obs.box[:2], widths
+
+    def body_part(self, path: np.ndarray) -> np.ndarray:
+        """The head-first skeleton ``path`` (M, 2) pixels up to one body length from its
+        head end, resampled every :data:`BODY_STEP` of the length (P, 2): behind the body
+        the path runs on into the caudal fin's edge-on line, which the model does not
+        reach."""
+        arc = midline.arc_length(path)
+        end = min(arc[-1], self.length_px)
+        return midline.points_at(path, np.linspace(0.0, end, int(1 / BODY_STEP) + 1))
 
     def side_height(self, obs_side: Observation | None) -> float:
         """World y (m) of the side blob's centre, or mid-height without one."""
@@ -476,40 +508,72 @@ class _Track:
             if isinstance(obs, Lost):
                 self.lose(frame, obs.reason)
                 return
+        pose, quality = fitter.fit(prediction, fitter.views(obs_top, obs_side))
+        if (quality > CHECKED_SCORE or at_bend_limit(pose)
+                or len(self.run) % HEAD_CHECK_EVERY == 0):
+            path, widths = fitter.midline_of(obs_top)
+            reading = self.reading(path, widths, obs_side, prediction)
+            if reading is not None:
+                pose, quality = self.follow_skeleton(reading, obs_top, obs_side, prediction,
+                                                     pose, quality)
         views = fitter.views(obs_top, obs_side)
-        pose, quality = fitter.fit(prediction, views)
-        if quality > POOR_SCORE:
-            pose, quality = self.best_restart(obs_top, obs_side, views, pose, quality)
-        if len(self.run) % HEAD_CHECK_EVERY == 0:
-            pose, quality = self.check_head_end(obs_top, obs_side, views, pose, quality)
         if at_bend_limit(pose):
             self.lose(frame, AT_LIMIT)
             return
         self.record(frame, pose, quality, obs_top)
         self.check_flip(views)
 
-    def check_head_end(self, obs_top, obs_side, views, pose, quality):
-        """Turn the fit round when the blob's wider end (a confident width vote) lies at the
-        model's tail: heads are wider, and the vote is right on nearly every frame where a
-        fit from the last frame's heading may have slid round (the real larva: 99 % of the
-        frames where DeepLabCut is confident)."""
-        path, widths = self.fitter.midline_of(obs_top)
+    def reading(self, path, widths, obs_side, prediction):
+        """The top blob's skeleton ``path`` (M, 2) frame pixels read head first: ``(pose (9,)
+        on it, the body's part of it (P, 2) head first)``, or None without a skeleton. The
+        head is the wider end when the width vote is confident (on the real larva it names
+        DeepLabCut's head end on 240 of 243 frames), else the end that keeps the
+        ``prediction``'s (9,) heading."""
         if len(path) < 3:
-            return pose, quality
+            return None
         vote = midline.head_vote(path, widths)
+        head_first, tail_first = self.fitter.candidates(path, self.fitter.side_height(obs_side))
         if abs(vote) < CONFIDENT_VOTE:
+            vote = np.cos(head_first[RY] - prediction[RY])
+        pose, path = (head_first, path) if vote >= 0 else (tail_first, path[::-1])
+        return pose, self.fitter.body_part(path)
+
+    def follow_skeleton(self, reading, obs_top, obs_side, prediction, pose, quality):
+        """The fit ``pose`` (9,) from the ``prediction`` (9,) checked against the top blob's
+        skeleton ``reading`` (see :meth:`reading`). Where it strays from the skeleton (a fit
+        stuck in a fold, its tail folded back along the head, or slid along the blob), points
+        its snout the other way, or folds to the bend limit, the fit is done again with the
+        skeleton in the residuals, from the prediction and from the reading, and the better
+        of the two is kept (a turned-round reading may score a little worse,
+        :data:`HEAD_END_TOLERANCE`: a body calibrated on a larva, big head and faint tail,
+        overlaps nearly as well either way round). On clean video the first fit follows the
+        skeleton and costs nothing more."""
+        start, body = reading
+        turned = np.cos(start[RY] - pose[RY]) < 0
+        if not turned and self.strays(pose, body) <= STRAY_SHARE and not at_bend_limit(pose):
             return pose, quality
-        head_first = self.fitter.candidates(path, self.fitter.side_height(obs_side))[
-            0 if vote > 0 else 1
-        ]
-        if np.cos(head_first[RY] - pose[RY]) >= 0:
-            return pose, quality
-        turned, turned_quality = self.fitter.fit(head_first, views)
-        if turned_quality > quality + HEAD_END_TOLERANCE:
-            return pose, quality
-        self.flips += 1
-        self.run = [turned]  # the velocity of the wrong reading must not carry over
-        return turned, turned_quality
+        views = self.fitter.views(obs_top, obs_side, body)
+        kept, kept_quality = self.fitter.fit(prediction, views)
+        fitted, fitted_quality = self.fitter.fit(start, views)
+        if fitted_quality > kept_quality + (HEAD_END_TOLERANCE if turned else 0.0):
+            return kept, kept_quality
+        if turned:
+            self.flips += 1
+            self.run = self.run[-1:]  # the velocity of the wrong reading must not carry over
+        else:
+            self.reacquired += 1
+        return fitted, fitted_quality
+
+    def strays(self, pose: np.ndarray, body: np.ndarray) -> float:
+        """How far (share of the body length) the centre line of ``pose`` (9,) and the top
+        blob's skeleton along the body ``body`` (P, 2) frame pixels lie from each other, at
+        worst (either way: a tail folded back along the head lies on the skeleton, but leaves
+        the skeleton's tail uncovered)."""
+        fitter = self.fitter
+        sections = fitter.outline.sections(pose[None], np.array([fitter.shape.length]))
+        matrix, offset = fitter.top.view.affine
+        gaps = midline_gaps(sections[..., 0, :] @ matrix.T + offset, body)
+        return float(gaps.max() / fitter.length_px)
 
     @property
     def expected_area(self) -> float:
@@ -554,7 +618,6 @@ class _Track:
             fitter.calibrate(*self.calibration_pair(found))
         else:
             self.reacquired += 1
-        views = fitter.views(obs_top, obs_side)
         head_first, tail_first = fitter.candidates(path, fitter.side_height(obs_side))
         if (
             abs(vote) < CONFIDENT_VOTE
@@ -564,7 +627,9 @@ class _Track:
             # A short loss: the heading continues (a fish does not turn round in a blink).
             turn = abs(wrap_angle(head_first[RY] - self.last_heading[1]))
             vote += 2.0 * (np.cos(turn) if np.isfinite(turn) else 0.0)
-        pose, quality = fitter.fit(head_first if vote >= 0 else tail_first, views)
+        start, path = (head_first, path) if vote >= 0 else (tail_first, path[::-1])
+        views = fitter.views(obs_top, obs_side, fitter.body_part(path))
+        pose, quality = fitter.fit(start, views)
         if at_bend_limit(pose):
             self.lose(frame, AT_LIMIT)
             return
