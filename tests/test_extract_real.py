@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from aquarium.body.skeleton import joint_positions
 from aquarium.extract import extract_poses, read_calibration
 from aquarium.extract.tracker import AT_LIMIT
 from aquarium.pose import A0
@@ -45,28 +46,51 @@ def _distance_to_polyline(point: np.ndarray, polyline: np.ndarray) -> float:
     return float(np.min(np.linalg.norm(a + t[:, None] * (b - a) - point, axis=1)))
 
 
+def _gaps_to_midlines(points: np.ndarray, frames: np.ndarray, midlines: np.ndarray):
+    return np.array([_distance_to_polyline(p, midlines[f]) for p, f in zip(points, frames,
+                                                                            strict=True)])
+
+
+# DeepLabCut's noise: the README finds its keypoints in the two views agree to 8-12 px rms per
+# body part once the views' shared x axis is mapped, so one view's keypoint is good to about
+# 12 / sqrt(2) ~ 8.5 px.
+KEYPOINT_NOISE_PX = 12 / np.sqrt(2)
+
+
 def test_real_pair_end_to_end():
     calib = read_calibration(CALIB)
     found = extract_poses(DATA / "well_G2_downsample.mp4", DATA / "well_G1_downsample.mp4",
                           calib, frames=FRAMES)
-    # The larva rests against the walls, where its blob merges with a wall's shadow, and its
-    # tail is faint: a fit that folds the model to its bend limit is lost, not recorded
-    # (22 of these 60 frames), and the rest fit.
-    assert len(found.frames) >= 0.5 * FRAMES
     assert set(found.lost_reasons) <= {AT_LIMIT, "two blobs", "touches the edge"}
-    # Larvae of this age are about 4 mm long; the faint tip of the tail may go uncounted.
-    assert 2.5e-3 < found.shape.length < 5e-3
+    # Frames fitted out of those where the blob detector finds one larva in both views: the
+    # rest fold to the bend limit, where the larva lies against a wall and the wall's
+    # reflection of it joins its blob (a fifth of the clip, seen on the overlay): at least
+    # three quarters fit.
+    seen = FRAMES - sum(n for why, n in found.lost_reasons.items() if why != AT_LIMIT)
+    assert len(found.frames) >= 0.75 * seen
+    # Larvae of this age are about 4 mm long (the README: head to body5 ~166 px at ~40 px/mm,
+    # 4.15 mm); the faint tip of the tail may go uncounted.
+    assert 3e-3 < found.shape.length < 5e-3
     # Glides between bursts read nearly straight: half the frames' largest bend under 20°
     # (the 60° limit is where a fit folds the model into a blob it does not match).
     assert np.median(np.degrees(np.abs(found.poses[:, A0:])).max(axis=1)) < 20.0
     # G inside the well, give or take the calibration's half a millimetre.
     assert np.mean(calib.tank.contains(found.poses[:, :3], margin=-0.5e-3)) >= 0.85
-    # G on the fish: near the midline DeepLabCut's keypoints draw (when it is confident), within
-    # the trunk's width (~0.4 mm, 16 px) for most frames.
+    # G on the fish in both views: near the midline DeepLabCut's keypoints draw where it is
+    # confident, within its noise for half the frames and twice that for nine in ten.
+    for name, view in (("G2.csv", calib.top), ("G1.csv", calib.side)):
+        midlines, likelihood = _keypoint_midlines(DATA / name)
+        confident = likelihood[found.frames] > 0.8
+        gaps = _gaps_to_midlines(view.project(found.poses[:, :3]), found.frames, midlines)
+        assert np.median(gaps[confident]) < KEYPOINT_NOISE_PX, name
+        assert np.percentile(gaps[confident], 90) < 2 * KEYPOINT_NOISE_PX, name
+    # Head first: the model's snout nearer DeepLabCut's head than its tail is, on (nearly)
+    # every confident frame (the width vote names the head end on 240 of 243 whole-clip
+    # frames; one in twenty is the allowance).
     midlines, likelihood = _keypoint_midlines(DATA / "G2.csv")
-    g = calib.top.project(found.poses[:, :3])
     confident = likelihood[found.frames] > 0.8
-    gaps = np.array([_distance_to_polyline(p, midlines[f]) for p, f in zip(g, found.frames,
-                                                                           strict=True)])
-    assert np.median(gaps[confident]) < 12
-    assert np.mean(gaps[confident] < 20) > 0.8
+    ends = calib.top.project(joint_positions(found.poses, found.shape.length)[:, [0, -1]])
+    head = midlines[found.frames, 0]
+    snout_nearer = (np.linalg.norm(ends[:, 0] - head, axis=1)
+                    < np.linalg.norm(ends[:, 1] - head, axis=1))
+    assert np.mean(snout_nearer[confident]) >= 0.95
