@@ -106,11 +106,15 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def segment_extraction(extraction, top: Path, side: Path | None, source: str):
+def segment_extraction(
+    extraction, top: Path, side: Path | None, source: str,
+    rules: SegmentationRules | None = None,
+):
     """The segment library (paper 4.1) of an :class:`~aquarium.extract.Extraction`, carrying
     the filmed body and its provenance (the videos' names, the fitted frame range, the
-    method); ``source`` names the track in the segments' provenance. A track with no
-    segment raises one-line :class:`AquariumError` (segment_track's)."""
+    method); ``source`` names the track in the segments' provenance; ``rules`` default to
+    the paper's. A track with no segment raises one-line :class:`AquariumError`
+    (segment_track's)."""
     first, last = int(extraction.frames[0]), int(extraction.frames[-1])
     provenance = {"top": top.name, "first_frame": first, "last_frame": last,
                   "method": extraction.method}
@@ -118,7 +122,7 @@ def segment_extraction(extraction, top: Path, side: Path | None, source: str):
         provenance["side"] = side.name
     track = PoseTrack(poses=extraction.poses, time_s=extraction.frames / extraction.fps,
                       frame=extraction.frames)
-    library = segment_track(track, source, SegmentationRules(),
+    library = segment_track(track, source, rules or SegmentationRules(),
                             body_length_m=extraction.shape.length)
     library.shape, library.provenance = extraction.shape, provenance
     return library
