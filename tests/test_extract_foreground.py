@@ -7,7 +7,7 @@ import cv2
 import numpy as np
 import scipy.ndimage
 
-from aquarium.extract.foreground import exact_distance, find_fish, half_contrast
+from aquarium.extract.foreground import Lost, exact_distance, find_fish, half_contrast
 
 
 def test_distances_are_the_exact_transform_on_every_call():
@@ -54,3 +54,26 @@ def test_a_faint_part_keeps_its_own_half_level_and_holes_are_filled():
     mask = half_contrast(diff, blob)
     assert mask[20, 60] == 1 and mask[20, 21] == 1  # the tail stays, the spot is no hole
     assert mask.sum() == 20 * 30 + 8 * 30
+
+
+def test_nothing_outside_the_water_counts():
+    # A dark fish inside the tank and its mirror image behind the wall at column 60, joined
+    # to it: with the water's region the blob stops at the wall, and a mirror image alone
+    # beyond it is no fish.
+    background = np.full((80, 120), 200, np.uint8)
+    frame = background.copy()
+    frame[30:40, 30:70] = 60  # fish (columns 30..59) and mirror image (60..69)
+    water = (0, 0, 60, 80)
+    joined = find_fish(frame, background, threshold=10)
+    clipped = find_fish(frame, background, threshold=10, water=water)
+    assert joined.area == 10 * 40
+    assert clipped.area == 10 * 30
+    # The silhouette is the joined one's, cut at the wall.
+    def columns(obs):
+        return set((np.flatnonzero(obs.mask.any(axis=0)) + obs.box[0]).tolist())
+
+    assert columns(clipped) == {c for c in columns(joined) if c < 60}
+    assert max(columns(clipped)) == 59
+    alone = background.copy()
+    alone[30:40, 70:100] = 60
+    assert isinstance(find_fish(alone, background, threshold=10, water=water), Lost)
