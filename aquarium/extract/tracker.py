@@ -1,12 +1,14 @@
 """The extractor's driver: two videos and a calibration in, one fitted pose per frame out.
 
 Per frame: predict the pose (constant velocity over the last two fitted frames), find the blob
-nearest the prediction in each view, fit (``fit``: least squares on all free parameters;
-``grid``: the paper's search), score it, and re-acquire from the blob's skeleton when the
-score is poor. A fish that is lost (no blob, two blobs, at the frame's edge) leaves a gap,
-never an invented pose; the next frame acquires it afresh. A run that swims tail first for
-a body length is a head/tail flip: it is turned round and refitted. Finally a short
-Savitzky–Golay smoother (cubic, so tail beats keep their amplitude) runs over each run.
+nearest the prediction in each view (inside the tank's walls), fit (``fit``: least squares on
+all free parameters; ``grid``: the paper's search), score it, and check it against the top
+blob's skeleton read head first: a fit that strays from it, folds to a bend limit or points
+the other way is refitted with the skeleton in the residuals. A fish that is lost (no blob,
+two blobs, at the frame's edge) leaves a gap, never an invented pose; the next frame acquires
+it afresh. A run that swims tail first for a body length is a head/tail flip: it is turned
+round and refitted. Finally a short Savitzky–Golay smoother (cubic, so tail beats keep their
+amplitude) runs over each run.
 """
 
 from __future__ import annotations
