@@ -69,7 +69,8 @@ def test_joint_pose_is_last_pose_of_previous_segment_placed():
 
 def test_doubling_body_length_doubles_displacement():
     lengths = np.array([0.1, 0.2])
-    s = Scheduler(GRAPH, 2, seed=5, start=[0.0, 0.2, 0.0], body_length=lengths)
+    # Both start at one point: without the collision response, which would part them.
+    s = Scheduler(GRAPH, 2, seed=5, start=[0.0, 0.2, 0.0], body_length=lengths, response=False)
     # Force the same plan: same segment and heading for both, then compare per-frame steps.
     s.segment[:] = s.segment[0]
     s.frame[:] = 0

@@ -24,8 +24,9 @@ def default_graph():
     return build_graph(read_default_library())
 
 
-def _overlap(avoidance: bool, frames: int, queue=None) -> float:
-    s = Scheduler(default_graph(), 10, seed=5, body_length=0.2, avoidance=avoidance)
+def _overlap(avoidance: bool, frames: int, queue=None, response: bool = False) -> float:
+    s = Scheduler(default_graph(), 10, seed=5, body_length=0.2, avoidance=avoidance,
+                  response=response)
     if queue is not None:
         queue(s)
     poses = np.array([s.advance().copy() for _ in range(frames)])
@@ -33,11 +34,13 @@ def _overlap(avoidance: bool, frames: int, queue=None) -> float:
 
 
 def test_clearance_is_a_lower_bound_of_the_centreline_gap():
-    # Without avoidance (so the plans are not shaped by the test), a fish that has just entered
+    # Without avoidance and the collision response (the plans not shaped by the test and swum
+    # as placed), a fish that has just entered
     # a segment: its clearance against the others' plans, then the bodies as swum over the
     # frames where those plans are known. Capsules hold the centreline tubes, so the gap
     # between centrelines, less the two half-widths, is never below the clearance.
-    s = Scheduler(default_graph(), 10, seed=2, body_length=0.2, avoidance=False)
+    s = Scheduler(default_graph(), 10, seed=2, body_length=0.2, avoidance=False,
+                  response=False)
     from aquarium.motion.avoidance import Avoidance
 
     avoid = Avoidance(s.database, s.tank.lower, s.tank.size)
@@ -56,7 +59,8 @@ def test_clearance_is_a_lower_bound_of_the_centreline_gap():
         if not np.isfinite(gap) or gap < 0:
             continue
         length = int(s.database.length[s.segment[f[0]]])
-        probe = Scheduler(default_graph(), 10, seed=2, body_length=0.2, avoidance=False)
+        probe = Scheduler(default_graph(), 10, seed=2, body_length=0.2, avoidance=False,
+                          response=False)
         for name in ("segment", "flip", "_y_scale", "frame", "origin", "heading", "cos", "sin",
                      "next_origin", "next_heading", "_row", "_end_row", "_keys", "_draws"):
             setattr(probe, name, getattr(s, name).copy())
@@ -101,8 +105,9 @@ def test_overlaps_begin_only_where_the_later_chooser_had_no_clear_move():
     # that was not clear of the other's plan when it was chosen (capsules hold the bodies, see
     # the lower-bound test above). Fish that chose in the same frame did not see each other's
     # new plans, and the first segments are placed with a bounded number of start tries, so
-    # those onsets are left out. 10 fish: every other fish is a neighbour.
-    s = Scheduler(default_graph(), 10, seed=5, body_length=0.2)
+    # those onsets are left out. 10 fish: every other fish is a neighbour. Without the
+    # collision response, which moves committed plans.
+    s = Scheduler(default_graph(), 10, seed=5, body_length=0.2, response=False)
     avoid = s.avoidance
     clear_at_choice = np.zeros(10, dtype=bool)
     previous: set[tuple[int, int]] = set()

@@ -49,8 +49,11 @@ def _check_run(s: Scheduler, poses: np.ndarray, state: dict) -> None:
     assert np.all((g >= s.lower - 1e-9) & (g <= s.upper + 1e-9))
     assert s.tank.contains(g.reshape(-1, 3)).all()
     assert s.fallbacks == 0
+    # The collision response moves a pose at most its largest push a frame more than the
+    # library's own steps, and a new segment's placement by that much off the last pose shown.
+    push = 0.0 if s.response is None else float(s.response.largest_push(s.scale).max())
     steps = np.linalg.norm(np.diff(g, axis=0), axis=-1)
-    assert steps.max() <= db.max_step * s.scale.max() * (1 + 1e-9)
+    assert steps.max() <= (db.max_step * s.scale.max() + push) * (1 + 1e-9)
     turn_step = max(np.abs(np.diff(db.segment_poses(c)[:, RY])).max() for c in range(db.n_segments))
     assert np.abs(wrap_angle(np.diff(poses[..., RY], axis=0))).max() <= turn_step + 1e-9
     seg, frame = state["segment"], state["frame"]
@@ -59,7 +62,8 @@ def _check_run(s: Scheduler, poses: np.ndarray, state: dict) -> None:
     # A new segment starts at its second frame, placed on the last pose shown.
     assert np.all(frame[1:][changed] == 1)
     t, k = np.nonzero(changed)
-    np.testing.assert_allclose(state["origin"][t + 1, k], g[t, k], atol=1e-9)
+    placed_off = np.linalg.norm(state["origin"][t + 1, k] - g[t, k], axis=-1)
+    assert placed_off.max() <= push * (1 + 1e-9) + 1e-9
     assert np.all(np.abs(wrap_angle(state["heading"][t + 1, k] - poses[t, k, RY])) < 1e-9)
     assert np.all(db.end_bin[seg[t, k]] == db.begin_bin[seg[t + 1, k]])
     # The pitch rule at every joint: the next move (as placed, mirrored or not) begins within

@@ -111,7 +111,7 @@ class Avoidance:
 
     # -------------------------------------------------------------------------------------
 
-    def _placed(self, rows, origin, cos, sin, scale, flip):
+    def placed_capsules(self, rows, origin, cos, sin, scale, flip):
         """World capsule ends (..., 3, 3) of packed ``rows`` (...) under placements given with
         a trailing axis of one (origin (..., 1, 3), the others (..., 1))."""
         placed = rotate_y(self.points[rows], cos, sin)
@@ -181,6 +181,7 @@ class Avoidance:
         neighbours: np.ndarray,
         where: Placements,
         margin: np.ndarray | None = None,
+        give: np.ndarray | None = None,
     ) -> np.ndarray:
         """Clearance (n, W) float64 of each candidate move (n, W) of n choosers, placed at G
         ``start`` (n, 3) with heading cos / sin (n,) and ``scale`` (n,), against the plans of
@@ -190,7 +191,12 @@ class Avoidance:
         one that overlaps least, and most briefly, scores highest (one already touching a
         fish when it chooses leaves it soonest). -inf for padding (moves -1). Gaps below
         ``margin`` (n,) m (default 0) are exact; larger ones may be lower bounds (from boxes and
-        bounding spheres), which is all a choice between "clear by the margin" and not needs."""
+        bounding spheres), which is all a choice between "clear by the margin" and not needs.
+
+        ``give`` (n,) m a frame, when given, is how fast pushes can part the chooser from a
+        plan (:mod:`aquarium.motion.collision_response`): the gap m frames on counts
+        ``give (m + 1)`` more, so that a move whose overlap the pushes can undo before it
+        happens counts as clear."""
         db = self.database
         n, w = moves.shape
         seg, flip = move_segment(np.maximum(moves, 0)), move_flip(np.maximum(moves, 0))
@@ -200,25 +206,25 @@ class Avoidance:
         # The candidate's frame 1 + m is shown m frames from now (frame 0 is the joint pose).
         crow = db.offset[seg][..., None] + np.minimum(1 + m, length[..., None] - 1)  # (n, W, H)
         cvalid = ((1 + m) < length[..., None]) & (moves >= 0)[..., None]
-        c = self._placed(crow, start[:, None, None, None], cos[:, None, None, None],
-                         sin[:, None, None, None], scale[:, None, None, None],
-                         flip[..., None, None])  # (n, W, H, 3, 3)
+        c = self.placed_capsules(crow, start[:, None, None, None], cos[:, None, None, None],
+                                 sin[:, None, None, None], scale[:, None, None, None],
+                                 flip[..., None, None])  # (n, W, H, 3, 3)
         cpad = self.pad[crow] * scale[:, None, None, None]  # (n, W, H, 2)
         j = np.maximum(neighbours, 0)  # (n, M)
         jrow = where.row[j][..., None] + m  # (n, M, H)
         jvalid = (jrow < where.end_row[j][..., None]) & (neighbours >= 0)[..., None]
         jrow = np.minimum(jrow, where.end_row[j][..., None] - 1)
         scale_j = where.scale[j][..., None, None]
-        o = self._placed(jrow, where.origin[j][:, :, None, None], where.cos[j][..., None, None],
-                         where.sin[j][..., None, None], scale_j,
-                         where.flip[j][..., None, None])  # (n, M, H, 3, 3)
+        o = self.placed_capsules(jrow, where.origin[j][:, :, None, None],
+                                 where.cos[j][..., None, None], where.sin[j][..., None, None],
+                                 scale_j, where.flip[j][..., None, None])  # (n, M, H, 3, 3)
         opad = self.pad[jrow] * scale_j  # (n, M, H, 2)
         per_frame = np.full((n, w, h), np.inf)
         # Whole-plan boxes first: a candidate and a plan whose boxes (grown by the pads) keep
         # apart cannot meet, and most pairs are such in a tank of a few dozen fish.
         margin = np.zeros(n) if margin is None else margin
-        c_lo, c_hi = _box(c, cpad + margin[:, None, None, None], cvalid)  # (n, W, 3)
-        o_lo, o_hi = _box(o, opad, jvalid)  # (n, M, 3)
+        c_lo, c_hi = capsule_box(c, cpad + margin[:, None, None, None], cvalid)  # (n, W, 3)
+        o_lo, o_hi = capsule_box(o, opad, jvalid)  # (n, M, 3)
         meet = np.all((c_lo[:, :, None] <= o_hi[:, None]) & (o_lo[:, None] <= c_hi[:, :, None]),
                       axis=-1)  # (n, W, M)
         a, wc, b = np.nonzero(meet)
@@ -241,13 +247,15 @@ class Avoidance:
             pair = a * w + wc
             run = np.flatnonzero(np.r_[True, pair[1:] != pair[:-1]])
             per_frame.reshape(n * w, h)[pair[run]] = np.minimum.reduceat(gap, run, axis=0)
+        if give is not None:
+            per_frame += give[:, None, None] * (1 + m)
         least = per_frame.min(axis=2, initial=np.inf)
         depth = np.minimum(per_frame, 0.0).sum(axis=2)
         score = np.where(least >= 0, least, depth)
         return np.where(moves >= 0, score, -np.inf)
 
 
-def _box(points: np.ndarray, pad: np.ndarray, valid: np.ndarray):
+def capsule_box(points: np.ndarray, pad: np.ndarray, valid: np.ndarray):
     """Lower and upper corners (..., 3) of capsule ends ``points`` (..., H, 3, 3) grown by
     their pads (..., H, 2) over the frames where ``valid`` (..., H); empty boxes where none."""
     grow = pad.max(axis=-1)[..., None, None]

@@ -22,7 +22,17 @@ REACH_FROM_G_BL = float(max(G_STATION - JOINT_STATIONS[0], JOINT_STATIONS[-1] - 
 def segment_distance(
     p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndarray
 ) -> np.ndarray:
-    """Shortest distances (...,) between segments p1-q1 and p2-q2 (points (..., 3)).
+    """Shortest distances (...,) between segments p1-q1 and p2-q2 (points (..., 3))."""
+    gap = closest_offset(p1, q1, p2, q2)
+    return np.sqrt(np.einsum("...i,...i->...", gap, gap))
+
+
+def closest_offset(
+    p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndarray
+) -> np.ndarray:
+    """(..., 3) the vector from the closest point of segment p2-q2 to the closest point of
+    segment p1-q1 (points (..., 3)): its length is their distance, its direction the one that
+    parts them fastest.
 
     The clamped closest-point parameters of the two lines (Ericson, Real-Time Collision
     Detection, 5.1.9), vectorised; segments of zero length are handled as points.
@@ -42,8 +52,7 @@ def segment_distance(
     s = np.where(t < 0, np.clip(-c / np.maximum(a, tiny), 0.0, 1.0),
                  np.where(t > 1, np.clip((b - c) / np.maximum(a, tiny), 0.0, 1.0), s))
     t = np.clip(t, 0.0, 1.0)
-    gap = p1 + d1 * s[..., None] - (p2 + d2 * t[..., None])
-    return np.sqrt(np.einsum("...i,...i->...", gap, gap))
+    return p1 + d1 * s[..., None] - (p2 + d2 * t[..., None])
 
 
 def centreline_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:

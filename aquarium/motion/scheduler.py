@@ -32,6 +32,7 @@ import numpy as np
 from aquarium.errors import AquariumError
 from aquarium.motion import fish_random
 from aquarium.motion.avoidance import ALL_PAIRS_MAX, Avoidance, Placements
+from aquarium.motion.collision_response import PUSH_BL_PER_S, CollisionResponse
 from aquarium.motion.control_points import ARRIVE_RADIUS_M, ControlQueues
 from aquarium.motion.graph import SegmentGraph, build_graph
 from aquarium.motion.keep_out import clear_of_boxes
@@ -42,7 +43,12 @@ from aquarium.motion.scheduler_database import (
     move_flip,
     move_segment,
 )
-from aquarium.motion.scheduler_recovery import build_paths, find_orbits, recovery_move
+from aquarium.motion.scheduler_recovery import (
+    build_paths,
+    find_orbits,
+    recovery_move,
+    recovery_slack,
+)
 from aquarium.motion.scheduler_tank import (
     TankRule,
     acceptance_rates,
@@ -95,7 +101,7 @@ CROWD_EVERY = 3
 PER_FISH = (
     "body_length", "scale", "lower", "upper", "segment", "flip", "_y_scale", "frame", "origin",
     "heading", "cos", "sin", "next_origin", "next_heading", "_row", "_end_row", "_keys",
-    "_draws",
+    "_draws", "_end_slack_low", "_end_slack_high",
 )
 
 
@@ -116,6 +122,8 @@ class Scheduler:
         (:mod:`aquarium.motion.avoidance`); off, each fish swims as if alone.
     keep_out : optional (m, 2, 3) boxes (lower, upper corner, m) of scenery; every fish's box
         is cleared of them with its wall margin (:mod:`aquarium.motion.keep_out`).
+    response : fish that are, or are about to be, too close are pushed apart each frame
+        (:mod:`aquarium.motion.collision_response`); off, only their choices keep them apart.
 
     Raises AquariumError when the start is outside the tank or no segment fits there, and when
     no short cycle of the library can circle inside the tank (no recovery orbit).
@@ -139,6 +147,7 @@ class Scheduler:
         wall_margin_bl: float = WALL_MARGIN_BODY_LENGTHS,
         avoidance: bool = True,
         keep_out: np.ndarray | None = None,
+        response: bool = True,
     ):
         self.keep_out = np.zeros((0, 2, 3)) if keep_out is None else np.asarray(keep_out)
         self.graph = source if isinstance(source, SegmentGraph) else build_graph(source)
@@ -181,7 +190,9 @@ class Scheduler:
         rates = acceptance_rates(self.rule, lower[0], upper[0],
                                  self.default_length / db.body_length_m)
         self.acceptance = np.maximum(rates, MIN_ACCEPTANCE)
-        self.avoidance = Avoidance(db, tank.lower, tank.size) if avoidance else None
+        capsules = Avoidance(db, tank.lower, tank.size) if avoidance or response else None
+        self.avoidance = capsules if avoidance else None
+        self.response = CollisionResponse(capsules) if response else None
         self._crowd_tested = -1  # the last frame a crowd's choosers were tested
         self.frame_index = 0
         # Selections where no option passed the table test and a recovery path was taken.
@@ -199,6 +210,10 @@ class Scheduler:
         self.cos, self.sin = np.ones(k), np.zeros(k)
         self.next_origin = np.zeros((k, 3))  # placement of the segment after this one
         self.next_heading = np.zeros(k)
+        # How far pushes may still move the next placement, down and up each axis, with a
+        # recovery path fitting there (NaN: not found yet for this segment).
+        self._end_slack_low = np.full((k, 3), np.nan)
+        self._end_slack_high = np.zeros((k, 3))
         # Packed pose row of each fish's current frame, and the row just past its segment.
         self._row = np.zeros(k, dtype=np.int64)
         self._end_row = np.zeros(k, dtype=np.int64)
@@ -355,6 +370,7 @@ class Scheduler:
             "body_length": lengths, "scale": lengths / self.database.body_length_m,
             "lower": lower, "upper": upper, "flip": np.ones(count), "cos": np.ones(count),
             "_keys": fish_random.stream_keys(self.seed, uid),
+            "_end_slack_low": np.full((count, 3), np.nan),
         }
         for name in PER_FISH:
             old = getattr(self, name)
@@ -402,6 +418,8 @@ class Scheduler:
             self._enter(ending, chosen, first_frame=1)
         self.frame_index += 1
         self._update_pose()
+        if self.response is not None:
+            self._apply_pushes()
         self._check_arrivals()
         return self._poses
 
@@ -449,6 +467,50 @@ class Scheduler:
         np.subtract(c, a, out=ry)
         self._poses = poses
 
+    def _apply_pushes(self) -> None:
+        """Part fish that are, or are about to be, too close
+        (:mod:`aquarium.motion.collision_response`): each push moves the fish's current and
+        next placement together, and with them the pose shown this frame. A push is clamped so
+        that G over the rest of the segment stays in the fish's box (the box of the rest's
+        local G, rotated, bounds it) and a recovery path still fits at the segment's end: the
+        tank rule's guarantee holds for pushed fish too."""
+        response = self.response
+        fish, shift = response.pushes(self.placements(), self._poses[:, POSITION],
+                                      self.body_length, self.frame_index)
+        if not len(fish):
+            return
+        rows = self._row[fish]
+        low, high = response.remaining_low[rows], response.remaining_high[rows]
+        cos, sin = self.cos[fish], self.sin[fish]
+        centre = rotate_y((low + high) / 2, cos, sin)
+        centre[:, 1] *= self.flip[fish]
+        hx, hy, hz = ((high - low) / 2).T
+        half = np.stack([np.abs(cos) * hx + np.abs(sin) * hz, hy,
+                         np.abs(sin) * hx + np.abs(cos) * hz], axis=1)
+        scale = self.scale[fish, None]
+        origin = self.origin[fish]
+        room_low = self.lower[fish] - (origin + scale * (centre - half))
+        room_high = self.upper[fish] - (origin + scale * (centre + half))
+        shift = np.clip(shift, np.minimum(room_low, 0), np.maximum(room_high, 0))
+        # The room the segment's end has (found once a segment, when the fish is first pushed
+        # in it) is what the pushes may use up.
+        unknown = fish[np.isnan(self._end_slack_low[fish, 0])]
+        if len(unknown):
+            self._end_slack_low[unknown], self._end_slack_high[unknown] = recovery_slack(
+                self.paths, self.lower[unknown], self.upper[unknown], self.next_origin[unknown],
+                self.next_heading[unknown], self.database.move_end_state(self.moves[unknown]),
+                self.scale[unknown],
+            )
+        # (less a nanometre, so that rounding never takes the end just outside)
+        room = np.maximum(self._end_slack_low[fish] - 1e-9, 0), np.maximum(
+            self._end_slack_high[fish] - 1e-9, 0)
+        shift = np.clip(shift, -room[0], room[1])
+        self._end_slack_low[fish] += shift
+        self._end_slack_high[fish] -= shift
+        self.origin[fish] += shift
+        self.next_origin[fish] += shift
+        self._poses[fish, GX : GZ + 1] += shift
+
     def _check_arrivals(self) -> None:
         self.queues.arrive(self._poses[:, POSITION], self.frame_index)
 
@@ -469,6 +531,7 @@ class Scheduler:
         )
         self.next_origin[fish] = end
         self.next_heading[fish] = end_heading
+        self._end_slack_low[fish] = np.nan
 
     def _choose(self, fish: np.ndarray, state: np.ndarray) -> np.ndarray:
         """Next move (n,) for ``fish`` (n,) at a segment end in ``state`` (n,)."""
@@ -562,7 +625,8 @@ class Scheduler:
             extra = np.where(self._candidates_allowed(b, extra), extra, -1)
             options = np.concatenate([options, extra], axis=1)
         gaps = avoid.clearance(self.origin[b], self.cos[b], self.sin[b], self.scale[b],
-                               options, near[blocked], where, comfort[blocked])
+                               options, near[blocked], where, comfort[blocked],
+                               self._give(b))
         # Clear with room, then clear; the first of the best kind (the candidates are in random
         # or planned order); else the least overlap.
         rank = np.where(gaps >= comfort[blocked, None], 2, np.where(gaps >= 0, 1, 0))
@@ -570,6 +634,13 @@ class Scheduler:
         pick = np.where(top > 0, (rank == top[:, None]).argmax(axis=1), gaps.argmax(axis=1))
         chosen[blocked] = options[np.arange(len(b)), pick]
         return chosen
+
+    def _give(self, fish: np.ndarray) -> np.ndarray | None:
+        """(n,) m a frame: how fast pushes part ``fish`` from another fish, counting its own
+        share alone (the other may be pushing elsewhere); None without the response."""
+        if self.response is None:
+            return None
+        return PUSH_BL_PER_S * self.body_length[fish] / self.database.fps
 
     def _start_clear(self, fish: np.ndarray) -> np.ndarray:
         """(n,) bool: the first segments just entered by ``fish`` (shown from frame 0 now) keep

@@ -588,16 +588,43 @@ def recovery_move(
     Returns (n,) int64: the first move of the first recovery path of the state's bin that fits
     inside [lower, upper] (taking it keeps the fish recoverable), -1 where none fits.
     """
-    cos, sin = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
-    placed = rotate_y(paths.points[state], cos, sin)  # (n, P, M, 3)
-    pad = paths.pad[state]
-    s = scale[:, None, None, None]
-    origin = start[:, None, None, :]
-    fits = (
-        (origin + s * (placed - pad) >= lower[:, None, None, :])
-        & (origin + s * (placed + pad) <= upper[:, None, None, :])
-    ).all(axis=(2, 3))
+    slack_low, slack_high = _path_slack(paths, lower, upper, start, heading, state, scale)
+    fits = np.all((slack_low >= 0) & (slack_high >= 0), axis=-1)  # (n, P)
     first = paths.first[state]  # (n, P)
     fits &= first >= 0
     pick = first[np.arange(len(first)), fits.argmax(axis=1)]
     return np.where(fits.any(axis=1), pick, -1)
+
+
+def recovery_slack(
+    paths: RecoveryPaths,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    start: np.ndarray,
+    heading: np.ndarray,
+    state: np.ndarray,
+    scale: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """How far (n, 3), (n, 3) m G ``start`` may move down and up each axis with a recovery
+    path still fitting (the fitting path with the most room; arguments as
+    :func:`recovery_move`); zeros where none fits."""
+    slack_low, slack_high = _path_slack(paths, lower, upper, start, heading, state, scale)
+    fits = np.all((slack_low >= 0) & (slack_high >= 0), axis=-1) & (paths.first[state] >= 0)
+    room = np.where(fits, np.minimum(slack_low.min(axis=-1), slack_high.min(axis=-1)), -np.inf)
+    best = room.argmax(axis=1)
+    rows = np.arange(len(best))
+    found = fits[rows, best][:, None]
+    return (np.where(found, slack_low[rows, best], 0.0),
+            np.where(found, slack_high[rows, best], 0.0))
+
+
+def _path_slack(paths, lower, upper, start, heading, state, scale):
+    """Room (n, P, 3), (n, P, 3) m between each recovery path of ``state`` placed at
+    ``start`` and ``heading`` and the box's lower and upper faces (negative: outside)."""
+    cos, sin = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
+    placed = rotate_y(paths.points[state], cos, sin)  # (n, P, M, 3)
+    pad = paths.pad[state]
+    s = scale[:, None, None, None]
+    low = (s * (placed - pad)).min(axis=2) + start[:, None, :]
+    high = (s * (placed + pad)).max(axis=2) + start[:, None, :]
+    return low - lower[:, None, :], upper[:, None, :] - high

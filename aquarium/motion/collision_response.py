@@ -1,0 +1,219 @@
+"""Collision response: bodies that are, or are about to be, too close are pushed apart.
+
+Avoidance (:mod:`aquarium.motion.avoidance`) chooses moves that keep clear of the other fish's
+plans, but a fish already beside another when it chooses may have no clear move, and every
+overlap begins in such a move. So each frame, after the choices, every pair of fish whose
+bodies come closer than the clearance (``CLEARANCE_BL`` body lengths between the capsules that
+hold the bodies, the avoidance's capsules) over the next ``HORIZON`` planned frames is parted:
+each fish's current placement (its segment's origin and the next segment's origin together,
+so the chain of segments stays continuous) is displaced along the direction that parts the two
+capsules fastest at the frame of closest approach, at the rate that clears them by that frame.
+
+The push is limited to ``PUSH_BL_PER_S`` body lengths a second. Fish of the libraries here
+cruise at 0.5-1.0 body lengths a second (10th-90th percentile of G's speed in the default and
+the other benchmark library), so a push of a quarter body length a second changes a pushed
+fish's velocity by less than half that spread and turns its track by at most atan(0.25 / 0.5),
+about 27 degrees, at the slowest cruise: a nudge, which a fish gives with its pectoral fins,
+not a teleport. Shown poses move by at most that much more a frame than the library's own
+steps (continuity). A pair's push is shared inversely to mass (body length cubed, fish of one
+shape): the bigger fish gives way less.
+
+Which pairs are tested: with up to ``ALL_PAIRS_MAX`` fish, every pair whose G are close enough
+to meet within the horizon; beyond, ``CROWD_SLICE`` fish a frame in turn, each against its
+neighbours on the avoidance's spatial grid (in crowds of thousands, denser than bodies can keep
+apart, the response thins out with avoidance instead of costing more than the frame).
+
+The scheduler clamps each push to the swimmable box and keeps the guarantee of its tank rule
+(:meth:`aquarium.motion.scheduler.Scheduler._apply_pushes`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aquarium.motion.avoidance import Avoidance, Placements, capsule_box
+from aquarium.motion.body_clearance import closest_offset
+from aquarium.motion.scheduler_database import SegmentDatabase
+
+# Planned frames looked ahead (0.4 s at 30 fps): a pair closing at a third of a body length a
+# frame's worth of pushes (two fish at PUSH_BL_PER_S) parts by 0.1 body lengths over it, about
+# the depth two crossing bodies overlap by (two half-widths, 0.14 body lengths).
+HORIZON = 12
+# Gap kept between capsules (body lengths): above zero so that rounding and the unknown frames
+# past a plan's end leave the bodies clear.
+CLEARANCE_BL = 0.06
+PUSH_BL_PER_S = 0.25
+ALL_PAIRS_MAX = 256
+# Passes over the pairs still in contact after the first pushes (a fish between two others).
+CONTACT_SWEEPS = 2
+# Bodies in contact are pushed at most this many of the library's largest steps a frame.
+CONTACT_STEPS = 1.0
+CROWD_SLICE = 96
+
+
+class CollisionResponse:
+    """Per-frame pushes that part fish over one database's capsules (see the module)."""
+
+    def __init__(self, avoidance: Avoidance):
+        self.avoidance = avoidance
+        db: SegmentDatabase = avoidance.database
+        self.fps = db.fps
+        self.max_step = db.max_step
+        self.remaining_low, self.remaining_high = remaining_boxes(db)
+
+    def pushes(self, where: Placements, positions: np.ndarray, body_length: np.ndarray,
+               frame: int) -> tuple[np.ndarray, np.ndarray]:
+        """Fish to push (n,) int64 and their displacements (n, 3) m this frame; ``positions``
+        (K, 3) are the G shown this frame, ``body_length`` (K,) m."""
+        none = np.zeros(0, dtype=np.int64), np.zeros((0, 3))
+        i, j = self._pairs(where, positions, body_length, frame)
+        if not len(i):
+            return none
+        fish, back = np.unique(np.concatenate([i, j]), return_inverse=True)
+        caps, pads, valid = self._plans(where, fish)
+        a, b = back[: len(i)], back[len(i):]
+        # Plans' boxes first: most candidate pairs do not come near within the horizon.
+        clear = CLEARANCE_BL * (body_length[i] + body_length[j]) / 2
+        lo, hi = capsule_box(caps, pads, valid)
+        meet = np.all((lo[a] <= hi[b] + clear[:, None]) & (lo[b] <= hi[a] + clear[:, None]),
+                      axis=1)
+        a, b, clear = a[meet], b[meet], clear[meet]
+        if not len(a):
+            return none
+        gap, direction = _capsule_gaps(caps[a], pads[a], caps[b], pads[b], clear,
+                                       valid[a] & valid[b])  # (P, H), (P, H, 3)
+        # Closing the deficit at frame m by then takes deficit / (m + 1) a frame from now.
+        rate = (clear[:, None] - gap) / np.arange(1, gap.shape[1] + 1)
+        worst = rate.argmax(axis=1)
+        rows = np.arange(len(a))
+        speed = rate[rows, worst]
+        push = speed > 0
+        if not push.any():
+            return none
+        touching = gap[push, 0] < clear[push]
+        a, b, clear = a[push], b[push], clear[push]
+        part = speed[push, None] * direction[rows[push], worst[push]]  # (P, 3), moves a off b
+        mass = body_length[fish] ** 3
+        share_a = (mass[b] / (mass[a] + mass[b]))[:, None]
+        shift = np.zeros((len(fish), 3))
+        np.add.at(shift, a, part * share_a)
+        np.add.at(shift, b, part * (share_a - 1))
+        # Bodies in contact now are kept from entering each other at up to the fastest a fish
+        # swims (CONTACT_STEPS of the library's largest step): two bodies that meet slide
+        # along each other rather than pass through; the anticipating nudge is held to
+        # PUSH_BL_PER_S.
+        contact = np.zeros(len(fish), dtype=bool)
+        contact[a[touching]] = contact[b[touching]] = True
+        limit = np.where(contact, self.largest_push(where.scale[fish]),
+                         PUSH_BL_PER_S * body_length[fish] / self.fps)
+        shift = _limited(shift, limit)
+        a, b, clear, share_a = a[touching], b[touching], clear[touching], share_a[touching]
+        for _ in range(CONTACT_SWEEPS):
+            # A fish pushed off one body may be pushed into another: part what is still in
+            # contact, from the shifted frame.
+            now = caps[:, :1] + shift[:, None, None, :]
+            gap, direction = _capsule_gaps(now[a], pads[a, :1], now[b], pads[b, :1], clear,
+                                           np.ones((len(a), 1), dtype=bool))
+            deficit = clear - gap[:, 0]
+            still = deficit > 0
+            if not still.any():
+                break
+            part = deficit[still, None] * direction[still, 0]
+            np.add.at(shift, a[still], part * share_a[still])
+            np.add.at(shift, b[still], part * (share_a[still] - 1))
+            shift = _limited(shift, limit)
+        moved = np.flatnonzero(np.any(shift != 0, axis=1))
+        return fish[moved], shift[moved]
+
+    def largest_push(self, scale: np.ndarray) -> np.ndarray:
+        """(n,) m: the most a fish of ``scale`` (n,) (body length over the library's) is pushed
+        in a frame, in contact; the anticipating nudge is smaller. A shown pose moves at most
+        this much more a frame than the library's own steps."""
+        return CONTACT_STEPS * self.max_step * np.asarray(scale)
+
+    def _plans(self, where: Placements, fish: np.ndarray):
+        """Capsule ends (n, H, 3, 3), pads (n, H, 2) m and validity (n, H) of the planned frames
+        of ``fish`` (n,) from the one shown now."""
+        rows = where.row[fish, None] + np.arange(HORIZON)
+        end = where.end_row[fish, None]
+        valid = rows < end
+        rows = np.minimum(rows, end - 1)
+        scale = where.scale[fish, None, None]
+        caps = self.avoidance.placed_capsules(
+            rows, where.origin[fish, None, None, :], where.cos[fish, None, None],
+            where.sin[fish, None, None], scale, where.flip[fish, None, None])
+        return caps, self.avoidance.pad[rows] * scale, valid
+
+    def _pairs(self, where: Placements, positions: np.ndarray, body_length: np.ndarray,
+               frame: int) -> tuple[np.ndarray, np.ndarray]:
+        """Candidate pairs (P,), (P,) of fish that may come within the clearance."""
+        k = len(positions)
+        if k > ALL_PAIRS_MAX:
+            return self._crowd_pairs(where, positions, frame)
+        i, j = np.triu_indices(k, 1)
+        # A fish's capsules stay within reach of its G over the horizon (each frame's capsules
+        # within reach of that frame's G, which moves at most max_step a frame).
+        reach = where.scale * (self.avoidance.reach + HORIZON * self.max_step) + (
+            CLEARANCE_BL * body_length)
+        d = positions[i] - positions[j]
+        near = np.einsum("pi,pi->p", d, d) < (reach[i] + reach[j]) ** 2
+        return i[near], j[near]
+
+    def _crowd_pairs(self, where: Placements, positions: np.ndarray, frame: int):
+        k = len(positions)
+        slices = -(-k // CROWD_SLICE)
+        fish = np.arange(frame % slices, k, slices)
+        near = self.avoidance.neighbours(fish, where, positions, frame, self.max_step)
+        i = np.repeat(fish, near.shape[1])
+        j = near.reshape(-1)
+        keep = j >= 0
+        return i[keep], j[keep]
+
+
+def _limited(shift: np.ndarray, limit: np.ndarray) -> np.ndarray:
+    """``shift`` (n, 3) scaled down where longer than ``limit`` (n,)."""
+    size = np.linalg.norm(shift, axis=1)
+    return shift * np.minimum(1.0, limit / np.maximum(size, 1e-300))[:, None]
+
+
+def _capsule_gaps(caps_a, pads_a, caps_b, pads_b, clear, valid):
+    """Least gap (P, H) m between the two capsules (ends (P, H, 3, 3), pads (P, H, 2)) of a
+    and of b, and the unit direction (P, H, 3) that parts them fastest (from b towards a).
+    Exact where the gap is below ``clear`` (P,) m and ``valid`` (P, H); elsewhere +inf (frames
+    not valid) or a lower bound (the capsules' bounding spheres), with no direction."""
+    centre_a = (caps_a[..., 1:, :] + caps_a[..., :-1, :]) / 2  # (P, H, 2, 3)
+    centre_b = (caps_b[..., 1:, :] + caps_b[..., :-1, :]) / 2
+    radius_a = np.linalg.norm(caps_a[..., 1:, :] - caps_a[..., :-1, :], axis=-1) / 2 + pads_a
+    radius_b = np.linalg.norm(caps_b[..., 1:, :] - caps_b[..., :-1, :], axis=-1) / 2 + pads_b
+    gap = np.linalg.norm(centre_a[:, :, :, None] - centre_b[:, :, None], axis=-1) - (
+        radius_a[:, :, :, None] + radius_b[:, :, None])  # (P, H, 2, 2)
+    gap = np.where(valid[..., None, None], gap, np.inf)
+    direction = np.zeros((*gap.shape, 3))
+    close = np.nonzero(gap < clear[:, None, None, None])
+    if len(close[0]):
+        r, t, p, q = close
+        off = closest_offset(caps_a[r, t, p], caps_a[r, t, p + 1], caps_b[r, t, q],
+                             caps_b[r, t, q + 1])
+        dist = np.linalg.norm(off, axis=-1)
+        gap[close] = dist - pads_a[r, t, p] - pads_b[r, t, q]
+        # Axes that touch give no direction: part the capsules' middles instead.
+        off = np.where((dist > 1e-9)[:, None], off, centre_a[r, t, p] - centre_b[r, t, q])
+        direction[close] = off / np.maximum(np.linalg.norm(off, axis=-1), 1e-300)[:, None]
+    flat = gap.reshape(*gap.shape[:2], 4)
+    best = flat.argmin(axis=-1)
+    least = np.take_along_axis(flat, best[..., None], axis=-1)[..., 0]
+    unit = np.take_along_axis(direction.reshape(*gap.shape[:2], 4, 3), best[..., None, None],
+                              axis=2)[..., 0, :]
+    return least, unit
+
+
+def remaining_boxes(db: SegmentDatabase) -> tuple[np.ndarray, np.ndarray]:
+    """(F, 3), (F, 3) the lowest and highest local G (m, library scale) over each packed frame
+    and the frames after it in its segment: the room the rest of a segment needs."""
+    low = np.empty((len(db.poses), 3))
+    high = np.empty((len(db.poses), 3))
+    for start, length in zip(db.offset, db.length, strict=True):
+        g = db.poses[start : start + length, :3][::-1]
+        low[start : start + length] = np.minimum.accumulate(g, axis=0)[::-1]
+        high[start : start + length] = np.maximum.accumulate(g, axis=0)[::-1]
+    return low, high
