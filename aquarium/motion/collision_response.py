@@ -19,9 +19,10 @@ steps (continuity). A pair's push is shared inversely to mass (body length cubed
 shape): the bigger fish gives way less.
 
 Which pairs are tested: with up to ``ALL_PAIRS_MAX`` fish, every pair whose G are close enough
-to meet within the horizon; beyond, ``CROWD_SLICE`` fish a frame in turn, each against its
-neighbours on the avoidance's spatial grid (in crowds of thousands, denser than bodies can keep
-apart, the response thins out with avoidance instead of costing more than the frame).
+to meet within the horizon; beyond, ``CROWD_SLICE`` fish in turn on one frame in
+``CROWD_EVERY``, each against its neighbours on the avoidance's spatial grid (in crowds of
+thousands, denser than bodies can keep apart, the response thins out with avoidance instead of
+costing more than the frame).
 
 The scheduler clamps each push to the swimmable box and keeps the guarantee of its tank rule
 (:meth:`aquarium.motion.scheduler.Scheduler._apply_pushes`).
@@ -35,20 +36,23 @@ from aquarium.motion.avoidance import Avoidance, Placements, capsule_box
 from aquarium.motion.body_clearance import closest_offset
 from aquarium.motion.scheduler_database import SegmentDatabase
 
-# Planned frames looked ahead (0.4 s at 30 fps): a pair closing at a third of a body length a
-# frame's worth of pushes (two fish at PUSH_BL_PER_S) parts by 0.1 body lengths over it, about
-# the depth two crossing bodies overlap by (two half-widths, 0.14 body lengths).
-HORIZON = 12
+# Planned frames looked ahead (0.2 s at 30 fps): the nudges start a few frames before a
+# contact, which the contact pushes then hold off (12 frames left as much overlap, at twice
+# the cost).
+HORIZON = 6
 # Gap kept between capsules (body lengths): above zero so that rounding and the unknown frames
 # past a plan's end leave the bodies clear.
 CLEARANCE_BL = 0.06
 PUSH_BL_PER_S = 0.25
 ALL_PAIRS_MAX = 256
-# Passes over the pairs still in contact after the first pushes (a fish between two others).
+# ... beyond, CROWD_SLICE fish in turn, on one frame in CROWD_EVERY.
+CROWD_SLICE = 32
+CROWD_EVERY = 3
+# Passes over the pairs still in contact after the first pushes (a fish between two others);
+# none in crowds of more than ALL_PAIRS_MAX fish.
 CONTACT_SWEEPS = 2
 # Bodies in contact are pushed at most this many of the library's largest steps a frame.
 CONTACT_STEPS = 1.0
-CROWD_SLICE = 96
 
 
 class CollisionResponse:
@@ -108,7 +112,7 @@ class CollisionResponse:
                          PUSH_BL_PER_S * body_length[fish] / self.fps)
         shift = _limited(shift, limit)
         a, b, clear, share_a = a[touching], b[touching], clear[touching], share_a[touching]
-        for _ in range(CONTACT_SWEEPS):
+        for _ in range(CONTACT_SWEEPS if len(positions) <= ALL_PAIRS_MAX else 0):
             # A fish pushed off one body may be pushed into another: part what is still in
             # contact, from the shifted frame.
             now = caps[:, :1] + shift[:, None, None, :]
@@ -161,8 +165,13 @@ class CollisionResponse:
 
     def _crowd_pairs(self, where: Placements, positions: np.ndarray, frame: int):
         k = len(positions)
+        # Not in the frame of the avoidance's crowd tests (those choose while the frame index
+        # is a multiple of CROWD_EVERY, one less than the index this frame is shown at), so
+        # that the two never add up in one frame.
+        if frame % CROWD_EVERY != 2:
+            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
         slices = -(-k // CROWD_SLICE)
-        fish = np.arange(frame % slices, k, slices)
+        fish = np.arange(frame // CROWD_EVERY % slices, k, slices)
         near = self.avoidance.neighbours(fish, where, positions, frame, self.max_step)
         i = np.repeat(fish, near.shape[1])
         j = near.reshape(-1)

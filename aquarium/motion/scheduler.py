@@ -97,6 +97,9 @@ BLOCKED_BUDGET = 8
 # ... and in tanks of more than ALL_PAIRS_MAX fish, choosers are tested on one frame in this
 # many, once a frame.
 CROWD_EVERY = 3
+# Pushed fish a frame whose segment end's room is found (see _apply_pushes): a few dozen fish
+# push at once in tanks of up to a hundred, hundreds in crowds of thousands.
+SLACK_BUDGET = 32
 # Per-fish arrays (K, ...) that adding and removing fish resize (see add_fish, remove_fish).
 PER_FISH = (
     "body_length", "scale", "lower", "upper", "segment", "flip", "_y_scale", "frame", "origin",
@@ -477,6 +480,10 @@ class Scheduler:
         response = self.response
         fish, shift = response.pushes(self.placements(), self._poses[:, POSITION],
                                       self.body_length, self.frame_index)
+        # At most SLACK_BUDGET fish a frame have their end's room found (below); the others
+        # wait a frame, unpushed.
+        new = np.flatnonzero(np.isnan(self._end_slack_low[fish, 0]))[SLACK_BUDGET:]
+        fish, shift = np.delete(fish, new), np.delete(shift, new, axis=0)
         if not len(fish):
             return
         rows = self._row[fish]
