@@ -2,15 +2,16 @@
 
 - ``ks``: the two-sample Kolmogorov-Smirnov distance, per statistic of
   :mod:`aquarium.motion.motion_stats`, between a long walk (``WALK_FISH`` fish for
-  ``WALK_FRAMES`` frames at the library's body length, free swimming, avoidance on) and the
-  library's own segment frames.
+  ``WALK_FRAMES`` frames at the library's body length, free swimming, avoidance and the
+  collision response on) and the library's own segment frames.
 - ``overlap_pct``: the percentage of fish-pair frames with overlapping bodies
   (:mod:`aquarium.motion.body_clearance`) over 60 s of 10, 30 and 100 fish of 0.2 m in the
   default tank.
 - ``depth_ratio``: mean frames to reach a control point 0.2 m above or below a fish (0.2 m away
   horizontally) over the mean frames to reach one at its own depth, the same horizontal offset
-  (``DEPTH_TRIALS`` fish of each kind, each its own point, one scheduler without avoidance so
-  the trials do not meet); ``unreached`` counts trials that missed the ``DEPTH_LIMIT``.
+  (``DEPTH_TRIALS`` fish of each kind, each its own point, one scheduler without avoidance and
+  the collision response so the trials do not meet); ``unreached`` counts trials that missed
+  the ``DEPTH_LIMIT``.
 
 The figures are for the packaged default library; ``other_library`` repeats them for a library
 segmented from another swimmer track (``swum_library(seed=OTHER_SEED)``).
@@ -33,7 +34,8 @@ WALK_FISH, WALK_FRAMES = 8, 3600
 OVERLAP_SECONDS, OVERLAP_LENGTH = 60, 0.2
 DEPTH_TRIALS, DEPTH_RISE, DEPTH_OFFSET, DEPTH_LIMIT = 24, 0.2, 0.2, 3000
 OTHER_SEED = 7
-SOLO = {"avoidance": False}
+# The depth trials share one scheduler but must not meet: no avoidance and no pushes.
+SOLO = {"avoidance": False, "response": False}
 
 
 def _walk(scheduler: Scheduler, frames: int) -> np.ndarray:

@@ -97,6 +97,8 @@ BLOCKED_BUDGET = 8
 # ... and in tanks of more than ALL_PAIRS_MAX fish, choosers are tested on one frame in this
 # many, once a frame.
 CROWD_EVERY = 3
+# Pushes never take a segment's end nearer than this to a face of the fish's box (body lengths).
+PUSH_WALL_KEEP_BL = 0.25
 # Pushed fish a frame whose segment end's room is found (see _apply_pushes): a few dozen fish
 # push at once in tanks of up to a hundred, hundreds in crowds of thousands.
 SLACK_BUDGET = 32
@@ -499,6 +501,13 @@ class Scheduler:
         room_low = self.lower[fish] - (origin + scale * (centre - half))
         room_high = self.upper[fish] - (origin + scale * (centre + half))
         shift = np.clip(shift, np.minimum(room_low, 0), np.maximum(room_high, 0))
+        # Nor towards a face the segment's end is within PUSH_WALL_KEEP_BL of: pushed to the
+        # glass, a fish would find no move the tank rule allows there and circle away on a
+        # recovery path, which is not how its source swam.
+        end = self.next_origin[fish]
+        keep = PUSH_WALL_KEEP_BL * self.body_length[fish, None]
+        shift = np.clip(shift, np.minimum(self.lower[fish] + keep - end, 0),
+                        np.maximum(self.upper[fish] - keep - end, 0))
         # The room the segment's end has (found once a segment, when the fish is first pushed
         # in it) is what the pushes may use up.
         unknown = fish[np.isnan(self._end_slack_low[fish, 0])]
