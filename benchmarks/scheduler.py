@@ -1,4 +1,4 @@
-"""Time per frame to advance 10, 1 000 and 10 000 fish; prints one JSON line.
+"""Time per frame to advance 10, 30, 100, 1 000 and 10 000 fish; prints one JSON line.
 
 The main figures are for the hand-constructed test library (comparable with earlier runs);
 ``default_library`` repeats them for the packaged default library
@@ -7,9 +7,10 @@ motion with short segments, so more fish choose a next segment each frame; built
 in memory if the asset is missing). ``fallbacks`` counts selections, over all runs, where not
 even a recovery path fitted (the scheduler's last resort, which the tank rule should never need;
 expected 0), and ``recoveries`` those where no random choice passed the table test and a
-recovery move was taken. Avoidance is on (the default): in crowds of more than
-``ALL_PAIRS_MAX`` fish it tests a budget of choosers on one frame in ``CROWD_EVERY``, so the
-mean per frame (``ms_per_frame_mean``) is quoted beside the median.
+recovery move was taken. Avoidance and the collision response are on (the defaults): in
+crowds they work on a budget on one frame in ``CROWD_EVERY`` each, so the mean per frame
+(``ms_per_frame_mean``) is quoted beside the median. 30 and 100 fish are what the window
+usually shows.
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ from motion_fixtures import constructed_library  # noqa: E402
 
 def measure(graph) -> dict:
     result, mean, fallbacks, recoveries = {}, {}, 0, 0
-    for k in (10, 1000, 10000):
+    for k in (10, 30, 100, 1000, 10000):
         s = Scheduler(graph, k, seed=1)
         for _ in range(200):  # warm-up: spread the fish over their segments
             s.advance()

@@ -50,7 +50,7 @@ CROWD_SLICE = 32
 CROWD_EVERY = 3
 # Passes over the pairs still in contact after the first pushes (a fish between two others);
 # none in crowds of more than ALL_PAIRS_MAX fish.
-CONTACT_SWEEPS = 2
+CONTACT_SWEEPS = 3
 # Bodies in contact are pushed at most this many of the library's largest steps a frame.
 CONTACT_STEPS = 1.0
 
@@ -66,9 +66,13 @@ class CollisionResponse:
         self.remaining_low, self.remaining_high = remaining_boxes(db)
 
     def pushes(self, where: Placements, positions: np.ndarray, body_length: np.ndarray,
-               frame: int) -> tuple[np.ndarray, np.ndarray]:
+               frame: int, bounds=None) -> tuple[np.ndarray, np.ndarray]:
         """Fish to push (n,) int64 and their displacements (n, 3) m this frame; ``positions``
-        (K, 3) are the G shown this frame, ``body_length`` (K,) m."""
+        (K, 3) are the G shown this frame, ``body_length`` (K,) m. ``bounds(fish, contact)``,
+        when given, answers the least and greatest shift (m, 3), (m, 3) each of ``fish`` (m,)
+        may take, ``contact`` (m,) bool where it is in contact (each side of 0: the scheduler's
+        box and tank rule); a fish held back by them
+        leaves the rest of a contact to the other fish of the pair (the sweeps)."""
         none = np.zeros(0, dtype=np.int64), np.zeros((0, 3))
         i, j = self._pairs(where, positions, body_length, frame)
         if not len(i):
@@ -111,6 +115,12 @@ class CollisionResponse:
         limit = np.where(contact, self.largest_push(where.scale[fish]),
                          PUSH_BL_PER_S * body_length[fish] / self.fps)
         shift = _limited(shift, limit)
+        least = most = None
+        if bounds is not None:
+            least, most = np.zeros((len(fish), 3)), np.zeros((len(fish), 3))
+            pushed = np.flatnonzero(np.any(shift != 0, axis=1))
+            least[pushed], most[pushed] = bounds(fish[pushed], contact[pushed])
+            shift = np.clip(shift, least, most)
         a, b, clear, share_a = a[touching], b[touching], clear[touching], share_a[touching]
         for _ in range(CONTACT_SWEEPS if len(positions) <= ALL_PAIRS_MAX else 0):
             # A fish pushed off one body may be pushed into another: part what is still in
@@ -126,6 +136,8 @@ class CollisionResponse:
             np.add.at(shift, a[still], part * share_a[still])
             np.add.at(shift, b[still], part * (share_a[still] - 1))
             shift = _limited(shift, limit)
+            if least is not None:
+                shift = np.clip(shift, least, most)
         moved = np.flatnonzero(np.any(shift != 0, axis=1))
         return fish[moved], shift[moved]
 

@@ -97,8 +97,13 @@ BLOCKED_BUDGET = 8
 # ... and in tanks of more than ALL_PAIRS_MAX fish, choosers are tested on one frame in this
 # many, once a frame.
 CROWD_EVERY = 3
-# Pushes never take a segment's end nearer than this to a face of the fish's box (body lengths).
+# Nudges never take a segment's end nearer than this to a face of the fish's box, contact
+# pushes than the second (body lengths; see _push_bounds). 8 free fish over 3600 frames took
+# 301 recovery moves with no keep (17 without pushes) and 357 with 0.25 for nudges alone, 16
+# with these; 100 fish of 0.2 m overlapped in 0.16 % of pair-frames with 0.25 for both, 0.05 %
+# with these.
 PUSH_WALL_KEEP_BL = 0.25
+CONTACT_WALL_KEEP_BL = 0.1
 # Pushed fish a frame whose segment end's room is found (see _apply_pushes): a few dozen fish
 # push at once in tanks of up to a hundred, hundreds in crowds of thousands.
 SLACK_BUDGET = 32
@@ -475,19 +480,26 @@ class Scheduler:
     def _apply_pushes(self) -> None:
         """Part fish that are, or are about to be, too close
         (:mod:`aquarium.motion.collision_response`): each push moves the fish's current and
-        next placement together, and with them the pose shown this frame. A push is clamped so
-        that G over the rest of the segment stays in the fish's box (the box of the rest's
-        local G, rotated, bounds it) and a recovery path still fits at the segment's end: the
-        tank rule's guarantee holds for pushed fish too."""
-        response = self.response
-        fish, shift = response.pushes(self.placements(), self._poses[:, POSITION],
-                                      self.body_length, self.frame_index)
-        # At most SLACK_BUDGET fish a frame have their end's room found (below); the others
-        # wait a frame, unpushed.
-        new = np.flatnonzero(np.isnan(self._end_slack_low[fish, 0]))[SLACK_BUDGET:]
-        fish, shift = np.delete(fish, new), np.delete(shift, new, axis=0)
+        next placement together, and with them the pose shown this frame, within the bounds
+        of :meth:`_push_bounds`."""
+        fish, shift = self.response.pushes(self.placements(), self._poses[:, POSITION],
+                                           self.body_length, self.frame_index,
+                                           self._push_bounds)
         if not len(fish):
             return
+        self._end_slack_low[fish] += shift
+        self._end_slack_high[fish] -= shift
+        self.origin[fish] += shift
+        self.next_origin[fish] += shift
+        self._poses[fish, GX : GZ + 1] += shift
+
+    def _push_bounds(self, fish: np.ndarray, contact: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The least and greatest shift (n, 3), (n, 3) m each of ``fish`` (n,) may be pushed by
+        this frame (each side of 0): G over the rest of the segment stays in the fish's box
+        (the box of the rest's local G, rotated, bounds it), and a recovery path still fits at
+        the segment's end: the tank rule's guarantee holds for pushed fish too. Fish not in
+        ``contact`` (n,) bool, only nudged, also keep their end off the glass (below)."""
+        response = self.response
         rows = self._row[fish]
         low, high = response.remaining_low[rows], response.remaining_high[rows]
         cos, sin = self.cos[fish], self.sin[fish]
@@ -497,20 +509,23 @@ class Scheduler:
         half = np.stack([np.abs(cos) * hx + np.abs(sin) * hz, hy,
                          np.abs(sin) * hx + np.abs(cos) * hz], axis=1)
         scale = self.scale[fish, None]
-        origin = self.origin[fish]
-        room_low = self.lower[fish] - (origin + scale * (centre - half))
-        room_high = self.upper[fish] - (origin + scale * (centre + half))
-        shift = np.clip(shift, np.minimum(room_low, 0), np.maximum(room_high, 0))
-        # Nor towards a face the segment's end is within PUSH_WALL_KEEP_BL of: pushed to the
-        # glass, a fish would find no move the tank rule allows there and circle away on a
-        # recovery path, which is not how its source swam.
-        end = self.next_origin[fish]
-        keep = PUSH_WALL_KEEP_BL * self.body_length[fish, None]
-        shift = np.clip(shift, np.minimum(self.lower[fish] + keep - end, 0),
-                        np.maximum(self.upper[fish] - keep - end, 0))
+        origin, end = self.origin[fish], self.next_origin[fish]
+        lower, upper = self.lower[fish], self.upper[fish]
+        least = lower - (origin + scale * (centre - half))
+        most = upper - (origin + scale * (centre + half))
+        # Nudges never take the segment's end within PUSH_WALL_KEEP_BL of a face: nudged to
+        # the glass, fish found no move the tank rule allows there and circled away on
+        # recovery paths, which is not how their source swam. Bodies in contact may come to
+        # CONTACT_WALL_KEEP_BL (two fish by the glass have no other way apart).
+        keep = np.where(contact, CONTACT_WALL_KEEP_BL, PUSH_WALL_KEEP_BL)[:, None] * (
+            self.body_length[fish, None])
+        least = np.maximum(least, lower + keep - end)
+        most = np.minimum(most, upper - keep - end)
         # The room the segment's end has (found once a segment, when the fish is first pushed
-        # in it) is what the pushes may use up.
-        unknown = fish[np.isnan(self._end_slack_low[fish, 0])]
+        # in it) is what the pushes may use up; at most SLACK_BUDGET fish a frame have it
+        # found, the others stay put this frame.
+        new = np.flatnonzero(np.isnan(self._end_slack_low[fish, 0]))
+        unknown = fish[new[:SLACK_BUDGET]]
         if len(unknown):
             self._end_slack_low[unknown], self._end_slack_high[unknown] = recovery_slack(
                 self.paths, self.lower[unknown], self.upper[unknown], self.next_origin[unknown],
@@ -518,14 +533,12 @@ class Scheduler:
                 self.scale[unknown],
             )
         # (less a nanometre, so that rounding never takes the end just outside)
-        room = np.maximum(self._end_slack_low[fish] - 1e-9, 0), np.maximum(
-            self._end_slack_high[fish] - 1e-9, 0)
-        shift = np.clip(shift, -room[0], room[1])
-        self._end_slack_low[fish] += shift
-        self._end_slack_high[fish] -= shift
-        self.origin[fish] += shift
-        self.next_origin[fish] += shift
-        self._poses[fish, GX : GZ + 1] += shift
+        slack_low = np.nan_to_num(self._end_slack_low[fish] - 1e-9, nan=0.0)
+        slack_high = np.where(np.isnan(self._end_slack_low[fish]), 0.0,
+                              self._end_slack_high[fish] - 1e-9)
+        least = np.minimum(np.maximum(least, -slack_low), 0.0)
+        most = np.maximum(np.minimum(most, slack_high), 0.0)
+        return least, most
 
     def _check_arrivals(self) -> None:
         self.queues.arrive(self._poses[:, POSITION], self.frame_index)
