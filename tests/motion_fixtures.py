@@ -145,3 +145,13 @@ def frames_to_visit(scheduler, points, planner, radius=0.05, limit=20000) -> int
         scheduler.advance()
         n += 1
     return n
+
+
+def queue_random_points(scheduler, seed: int = 12, per_fish: int = 3) -> None:
+    """Queue ``per_fish`` seeded random points inside each fish's swimmable box: the same
+    points for every scheduler of as many fish (a generator made once would give a second run
+    other points)."""
+    rng = np.random.default_rng(seed)
+    for fish in range(scheduler.n_fish):
+        for point in rng.uniform(scheduler.lower[fish], scheduler.upper[fish], (per_fish, 3)):
+            scheduler.queue_point(fish, point)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+from motion_fixtures import queue_random_points
 
 from aquarium.body.skeleton import joint_positions
 from aquarium.motion.body_clearance import HALF_WIDTH_BL, centreline_distance, overlap_fraction
@@ -48,17 +49,11 @@ def test_bodies_never_overlap_with_the_response():
 
 
 def test_bodies_stay_apart_while_fish_seek_their_points():
-    def queue(s):
-        rng = np.random.default_rng(12)
-        for fish in range(s.n_fish):
-            for point in rng.uniform(s.lower[fish], s.upper[fish], (3, 3)):
-                s.queue_point(fish, point)
-
-    s, frames = _run(True, queue=queue)
+    s, frames = _run(True, queue=queue_random_points)
     # Points near the floor bring fish there, where the box stops a push downwards and the
     # fish above gives way only its share: they may brush, never pass through (centrelines
     # never within one half-width, where choosing alone lets them come).
-    _, alone = _run(False, queue=queue)
+    _, alone = _run(False, queue=queue_random_points)
     assert _least_gap(alone, s.body_length) < 1.0
     assert _least_gap(frames, s.body_length) >= 1.0
     assert overlap_fraction(frames, s.body_length) < overlap_fraction(alone, s.body_length) / 10

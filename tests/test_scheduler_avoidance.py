@@ -5,6 +5,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+from motion_fixtures import queue_random_points
 
 from aquarium.body.skeleton import joint_positions
 from aquarium.motion.avoidance import Placements
@@ -24,9 +25,10 @@ def default_graph():
     return build_graph(read_default_library())
 
 
-def _overlap(avoidance: bool, frames: int, queue=None, response: bool = False) -> float:
+def _overlap(avoidance: bool, frames: int, queue=None) -> float:
+    # Choosing alone: the collision response has tests of its own.
     s = Scheduler(default_graph(), 10, seed=5, body_length=0.2, avoidance=avoidance,
-                  response=response)
+                  response=False)
     if queue is not None:
         queue(s)
     poses = np.array([s.advance().copy() for _ in range(frames)])
@@ -88,15 +90,8 @@ def test_free_fish_overlap_less_with_avoidance():
 
 
 def test_avoidance_holds_while_fish_seek_their_own_points():
-    def queue(s):
-        # The same points for both runs (a generator made once would give the second run
-        # other points).
-        rng = np.random.default_rng(12)
-        for fish in range(s.n_fish):
-            for point in rng.uniform(s.lower[fish], s.upper[fish], (3, 3)):
-                s.queue_point(fish, point)
-
-    alone, avoiding = _overlap(False, 900, queue), _overlap(True, 900, queue)
+    alone = _overlap(False, 900, queue_random_points)
+    avoiding = _overlap(True, 900, queue_random_points)
     assert avoiding < alone
 
 
