@@ -119,3 +119,21 @@ def test_a_panel_inset_centres_the_perspective_view_beside_it():
     # The orthographic views ignore the inset: their mapping stays aquarium render's.
     control.set_mode("top")
     assert control.camera(SIZE).ortho == OrthoView.fit_tank("top", SIZE, control.tank)
+
+
+@pytest.mark.parametrize("mode", ["perspective", "top", "front"])
+def test_the_view_key_changes_exactly_when_the_camera_does(mode):
+    size = (640, 360)
+    control = CameraControl(mode=mode)
+    control.camera(size)  # fits the perspective view
+    key, matrix = control.view_key(), control.camera(size).view_projection.copy()
+    assert control.view_key() == key  # asking again changes nothing
+    control.zoom_by(1.0, 320, 180, size)
+    assert control.view_key() != key
+    assert not np.array_equal(control.camera(size).view_projection, matrix)
+    control.zoom_by(-1.0, 320, 180, size)
+    if mode == "perspective":
+        control.orbit(0.1)
+        assert control.view_key() != key
+        control.inset_left = 200  # the panel's inset shifts the lens
+        assert control.view_key() != key

@@ -255,8 +255,7 @@ class AquariumApp:
         selected = self.ui.selected
         queued = (len(self.sim.scheduler.queued_points(selected))
                   if selected is not None and selected < self.sim.n_fish else 0)
-        return (size, self.window.window_size, inset,
-                self.camera.camera(size).view_projection.tobytes(), selected, queued,
+        return (size, self.window.window_size, inset, self.camera.view_key(), selected, queued,
                 self.recorder is None)
 
     def _panel_inset(self, size: tuple[int, int]) -> int:

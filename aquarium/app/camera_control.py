@@ -83,6 +83,14 @@ class CameraControl:
 
     # -- cameras ---------------------------------------------------------------------------
 
+    def view_key(self) -> tuple:
+        """What the camera of a given framebuffer size depends on: equal keys, equal cameras
+        (cheaper to compare each frame than building the camera)."""
+        if self.mode == "perspective":
+            return (self.mode, self.yaw, self.pitch, self.distance, tuple(self.target),
+                    self.inset_left, self._fitted_for)
+        return (self.mode, self.zoom[self.mode], tuple(self.pan[self.mode]))
+
     def camera(self, size: tuple[int, int]) -> Camera:
         """The camera for a framebuffer of ``size`` (width, height) pixels."""
         size = (int(size[0]), int(size[1]))
