@@ -183,9 +183,7 @@ class Scene:
             fish.prepare(camera, poses, np.asarray(lengths, dtype=np.float64))
         else:
             fish.prepare(camera, np.zeros((0, 9)), np.zeros(0))
-        chosen = self.selected if poses is not None and self.selected is not None else None
-        self.halo.prepare(camera, chosen,
-                          None if chosen is None or chosen >= len(poses) else poses[chosen, :3])
+        self.halo.prepare(camera, self.selected, poses)
         if self.features.plants:
             self.scenery.set_plant_motion(self.time_s, poses)
         floor_key = ((key[0], caustic_step(self.time_s)), key[1])  # (view, step), shape

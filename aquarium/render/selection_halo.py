@@ -57,16 +57,18 @@ class SelectionHalo:
         ]
         self._level = -1
 
-    def prepare(self, camera: Camera, index: int | None, centre: np.ndarray | None) -> None:
-        """Choose the fish to surround: ``index`` into the fish pass's last prepared fish
-        (None: no halo), whose G is ``centre`` (3,) m; call after the fish pass's prepare."""
+    def prepare(self, camera: Camera, index: int | None, poses: np.ndarray | None) -> None:
+        """Choose the fish to surround: row ``index`` of ``poses`` (K, 9) radians, the fish
+        pass's last prepared fish (None: no halo; so is a fish it did not draw); call after
+        the fish pass's prepare."""
         levels = self.fish.chosen_levels
         if index is None or not 0 <= index < len(levels) or levels[index] < 0:
             self._level = -1
             return
         self._level = int(levels[index])
         self._row.write(self.fish.instance_row(index))
-        self.program["u_halo_m"] = float(HALO_PX / camera.pixels_per_metre(np.asarray(centre)))
+        centre = np.asarray(poses[index, :3], dtype=np.float64)
+        self.program["u_halo_m"] = float(HALO_PX / camera.pixels_per_metre(centre))
 
     def draw(self) -> None:
         """Draw the prepared halo (nothing without one) with depth test and writes, into the
