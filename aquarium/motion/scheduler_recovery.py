@@ -588,10 +588,8 @@ def recovery_move(
     Returns (n,) int64: the first move of the first recovery path of the state's bin that fits
     inside [lower, upper] (taking it keeps the fish recoverable), -1 where none fits.
     """
-    slack_low, slack_high = _path_slack(paths, lower, upper, start, heading, state, scale)
-    fits = np.all((slack_low >= 0) & (slack_high >= 0), axis=-1)  # (n, P)
+    _, _, fits = _fitting_paths(paths, lower, upper, start, heading, state, scale)
     first = paths.first[state]  # (n, P)
-    fits &= first >= 0
     pick = first[np.arange(len(first)), fits.argmax(axis=1)]
     return np.where(fits.any(axis=1), pick, -1)
 
@@ -608,14 +606,22 @@ def recovery_slack(
     """How far (n, 3), (n, 3) m G ``start`` may move down and up each axis with a recovery
     path still fitting (the fitting path with the most room; arguments as
     :func:`recovery_move`); zeros where none fits."""
-    slack_low, slack_high = _path_slack(paths, lower, upper, start, heading, state, scale)
-    fits = np.all((slack_low >= 0) & (slack_high >= 0), axis=-1) & (paths.first[state] >= 0)
+    slack_low, slack_high, fits = _fitting_paths(paths, lower, upper, start, heading, state,
+                                                 scale)
     room = np.where(fits, np.minimum(slack_low.min(axis=-1), slack_high.min(axis=-1)), -np.inf)
     best = room.argmax(axis=1)
     rows = np.arange(len(best))
     found = fits[rows, best][:, None]
     return (np.where(found, slack_low[rows, best], 0.0),
             np.where(found, slack_high[rows, best], 0.0))
+
+
+def _fitting_paths(paths, lower, upper, start, heading, state, scale):
+    """:func:`_path_slack` and (n, P) bool: the state's recovery paths (filled slots) that
+    fit inside the box."""
+    slack_low, slack_high = _path_slack(paths, lower, upper, start, heading, state, scale)
+    fits = np.all((slack_low >= 0) & (slack_high >= 0), axis=-1) & (paths.first[state] >= 0)
+    return slack_low, slack_high, fits
 
 
 def _path_slack(paths, lower, upper, start, heading, state, scale):
