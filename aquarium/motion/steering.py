@@ -7,12 +7,17 @@ allowed by the tank rule. The scheduler takes the best-scored candidate that kee
 other fish (:mod:`aquarium.motion.avoidance`). The planners read nothing else of the scheduler.
 
 - ``greedy``: the paper's baseline: the move whose end brings G closest to the target.
-- ``lookahead``: a beam search ``depth`` segments deep over the graph. A chain that passes
+- ``lookahead``: a beam search ``LOOKAHEAD_DEPTH`` segments deep over the graph. A chain that passes
   within the radius at any of its frames scores the frame it arrives at; any other chain an
-  estimated arrival time from its end, ``t + k max(d_xz / v + |bearing| / w, |d_y| / c)``
+  estimated arrival time from its end, ``t + k max(d_xz / v + |bearing| / w, T_s(d_y))``
   (frames so far; horizontal distance over the typical speed plus heading error over the best
-  turn rate; or the height still to climb over the best climb rate, whichever is longer). The
-  estimate is optimistic (straight line, best rates), so it is weighted by
+  turn rate; or the frames a chain of moves from the chain's end state ``s`` needs to change
+  the height by ``d_y``, :mod:`aquarium.motion.steering_climb`, whichever is longer). Why per
+  state: the strong climbs lie in the steep pitch classes, so from a level or diving state a
+  climb starts slowly; one best rate for every state promised every chain a climb no real one
+  makes, and since a chain's own frames count and the promise does not, the search preferred
+  the chains that ended soonest (short near-level moves, taken again and again) to real
+  climbs. The estimate is still optimistic (straight line, best rates), so it is weighted by
   ``k = ESTIMATE_WEIGHT`` > 1: a chain that really arrives beats one that only promises to
   arrive a little earlier.
   The first segment of the best chain is taken, and the search is redone at the next
@@ -32,14 +37,20 @@ import numpy as np
 
 from aquarium.motion.scheduler_database import move_flip, move_segment
 from aquarium.motion.scheduler_tank import TankRule, end_state
+from aquarium.motion.steering_climb import ClimbTable
 from aquarium.pose import POSITION, RY, rotate_y, wrap_angle
 
 PLANNERS = ("lookahead", "greedy")
-LOOKAHEAD_DEPTH = 3
+# Six moves (about 100 frames) span a climb of 0.2 m (the default library's climbs are 4.2 cm
+# a move at most). Measured (fidelity's depth trials, seeds 3, 6, 9, mean frames up or down /
+# level): 3 -> 150.0 / 57.9, 4 -> 143.4, 6 -> 140.9 / 57.2, 8 -> 139.4 (with the climb table).
+LOOKAHEAD_DEPTH = 6
 LOOKAHEAD_BEAM = 8
 # Weight of the optimistic remaining-time estimate (see the module docstring). Measured on the
 # benchmark's point sets: 1.0 -> lookahead 3314 / 997 frames (constructed / swimmer-derived
-# default library), 1.25 -> 2689 / 975, 1.5 and 2.0 no better.
+# default library), 1.25 -> 2689 / 975, 1.5 and 2.0 no better; with the climb table and six
+# moves deep (fidelity's depth trials, seeds 3, 6, 9, mean frames up or down): 1.1 -> 142.1,
+# 1.25 -> 140.9, 1.5 -> 142.3.
 ESTIMATE_WEIGHT = 1.25
 # A lookahead fish still seeking the same point after this many frames (30 s at 30 fps, three
 # times a typical lookahead leg of the benchmark sets, ~300 frames) plans greedily.
@@ -110,9 +121,8 @@ class Steering:
         steps = np.linalg.norm(np.diff(db.poses[:, POSITION], axis=0), axis=1)
         self.step = float(np.median(steps[steps > 0]))
         self.turn_rate = float(np.max(np.abs(db.end_heading) / (db.length - 1)))
-        # Climbing is much slower than swimming ahead: the best height change per frame.
-        self.climb_rate = float(np.max(np.abs(db.end_position[:, 1]) / (db.length - 1)))
-        self.climb_rate = max(self.climb_rate, 1e-3 * self.step)
+        # Climbing is much slower than swimming ahead, and fastest in the steep pitch classes.
+        self.climb = ClimbTable(db)
 
     def plan(self, request: PlanRequest) -> Plan:
         """Candidate first moves and scores for the fish of ``request``."""
@@ -215,7 +225,7 @@ class Steering:
             # Estimated arrival from the chain's end (padding repeats the last frame).
             end_t = elapsed[rows] + db.length[move_segment(seg)] - 1
             ahead = np.hypot(to_target[:, -1, 0], to_target[:, -1, 2]) / scale_step[f]
-            climb = np.abs(to_target[:, -1, 1]) / (self.climb_rate * req.scale[f])
+            climb = self.climb.frames(db.move_end_state(seg), to_target[:, -1, 1] / req.scale[f])
             rest = np.maximum(ahead + bearing[:, -1] / self.turn_rate, climb)
             eta = end_t + ESTIMATE_WEIGHT * rest
             t_arrive = elapsed[rows] + first
