@@ -20,6 +20,7 @@ import numpy as np
 from aquarium.motion.control_points import ARRIVE_RADIUS_M
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
+from aquarium.motion.steering import STALL_FRAMES
 from aquarium.motion.synthetic_library import read_default_library
 
 RISE, OFFSET, FISH, LIMIT = 0.2, 0.2, 24, 1000
@@ -82,3 +83,22 @@ def test_fish_seeking_points_above_and_below_climb_about_as_fast_as_the_library_
     margin = (RISE - ARRIVE_RADIUS_M) / fastest_climb + np.median(db.length)
     frames = np.concatenate([f for f, _ in runs])
     assert frames.mean() <= margin
+
+
+def test_a_fish_seeking_a_point_above_leaves_the_floor():
+    # A fish started 2 mm off the floor: the tank rule's table (its boxes carry pads of a few
+    # mm) refused every move there, and the recovery orbits it took instead hold their height,
+    # so with seed 0 it circled on the floor for good. It must get there before the planner
+    # counts it stalled.
+    graph = default_graph()
+    for seed in range(4):
+        probe = Scheduler(graph, 1, avoidance=False, response=False)
+        start = np.array([0.0, probe.lower[0, 1] + 0.002, 0.0])
+        s = Scheduler(graph, 1, seed=seed, start=start, avoidance=False, response=False)
+        s.queue_point(0, start + np.array([0.1, RISE, 0.0]))
+        for _ in range(STALL_FRAMES):
+            s.advance()
+            if s.queues.visited[0]:
+                break
+        assert s.queues.visited[0] == 1, f"seed {seed}: the point above was not reached"
+        assert s.fallbacks == 0

@@ -46,6 +46,7 @@ from aquarium.motion.scheduler_database import (
 from aquarium.motion.scheduler_recovery import (
     build_paths,
     find_orbits,
+    fits_exactly,
     recovery_move,
     recovery_slack,
 )
@@ -598,7 +599,31 @@ class Scheduler:
             if len(has):
                 chosen[has] = self._clearest(fish[has], ranked[has], state[has])
         if len(stuck):
-            chosen[stuck] = self._fallback(fish[stuck], state[stuck], plan.moves[stuck])
+            chosen[stuck] = self._escape(fish[stuck], state[stuck], plan.moves[stuck])
+        return chosen
+
+    def _escape(self, fish: np.ndarray, state: np.ndarray, options: np.ndarray) -> np.ndarray:
+        """Moves (n,) for seeking ``fish`` (n,) whose every option (n, W) the tank rule's table
+        refuses: of the options that fit exactly (:func:`fits_exactly`), the one whose end is
+        nearest the target (the paper's greedy choice); else a recovery move. Why: recovery
+        paths are orbits that hold their height, so a fish started a few mm off the floor,
+        where the table's pads refuse everything, circled there for good (a point 0.2 m above
+        it was never reached); one exactly fitting move takes it clear."""
+        n, width = options.shape
+        rows = np.repeat(np.arange(n), width)
+        f = fish[rows]
+        move = np.where(options >= 0, options, 0).reshape(-1)
+        fits = fits_exactly(self.database, self.paths, self.lower[f], self.upper[f],
+                            self.origin[f], self.heading[f], move, self.scale[f])
+        fits &= options.reshape(-1) >= 0
+        end, _ = end_state(self.database, self.origin[f], self.heading[f], move, self.scale[f])
+        gap = np.where(fits, np.linalg.norm(end - self.queues.targets[f], axis=1), np.inf)
+        gap = gap.reshape(n, width)
+        best = gap.argmin(axis=1)
+        chosen = options[np.arange(n), best]
+        none = np.flatnonzero(~np.isfinite(gap[np.arange(n), best]))
+        if len(none):
+            chosen[none] = self._fallback(fish[none], state[none], options[none])
         return chosen
 
     def placements(self) -> Placements:

@@ -634,3 +634,30 @@ def _path_slack(paths, lower, upper, start, heading, state, scale):
     low = (s * (placed - pad)).min(axis=2) + start[:, None, :]
     high = (s * (placed + pad)).max(axis=2) + start[:, None, :]
     return low - lower[:, None, :], upper[:, None, :] - high
+
+
+def fits_exactly(
+    db: SegmentDatabase,
+    paths: RecoveryPaths,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    start: np.ndarray,
+    heading: np.ndarray,
+    move: np.ndarray,
+    scale: np.ndarray,
+) -> np.ndarray:
+    """(n,) bool: moves (n,) placed at G ``start`` (n, 3) m and ``heading`` (n,) rad keep every
+    frame's G inside [lower, upper] (n, 3) and end where a recovery path fits (the tank rule's
+    two conditions tested exactly, where its per-sector table is conservative: a fish a few mm
+    off the floor may find every move refused by the table, pads and all, though some fit)."""
+    segment = move_segment(move)
+    local = db.track[segment] * np.stack(
+        [np.ones(len(move)), move_flip(move), np.ones(len(move))], axis=-1)[:, None, :]
+    cos, sin = np.cos(heading)[:, None], np.sin(heading)[:, None]
+    g = start[:, None, :] + scale[:, None, None] * rotate_y(local, cos, sin)
+    safe = np.all((g >= lower[:, None, :]) & (g <= upper[:, None, :]), axis=(1, 2))
+    end = g[np.arange(len(move)), db.length[segment] - 1]
+    end_heading = heading + db.end_heading[segment]
+    recoverable = recovery_move(paths, lower, upper, end, end_heading,
+                                db.move_end_state(move), scale) >= 0
+    return safe & recoverable
