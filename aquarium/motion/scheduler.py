@@ -584,8 +584,8 @@ class Scheduler:
         )
 
     def _choose_steered(self, fish: np.ndarray, state: np.ndarray) -> np.ndarray:
-        """The planner's best candidate (n,) for seeking ``fish`` (n,); fish with no allowed
-        candidate take a recovery move."""
+        """The planner's best candidate (n,) for seeking ``fish`` (n,); fish with no candidate
+        the tank rule's table allows take :meth:`_escape`'s move."""
         plan = self.steering.plan(self.plan_request(fish, state))
         n = len(fish)
         best = plan.score.argmin(axis=1)
