@@ -88,8 +88,8 @@ class CollisionResponse:
         a, b, clear = a[meet], b[meet], clear[meet]
         if not len(a):
             return none
-        gap, direction = _capsule_gaps(caps[a], pads[a], caps[b], pads[b], clear,
-                                       valid[a] & valid[b])  # (P, H), (P, H, 3)
+        bodies = _Capsules(caps, pads)
+        gap, direction = bodies.gaps(a, b, clear, valid[a] & valid[b])  # (P, H), (P, H, 3)
         # Closing the deficit at frame m by then takes deficit / (m + 1) a frame from now.
         rate = (clear[:, None] - gap) / np.arange(1, gap.shape[1] + 1)
         worst = rate.argmax(axis=1)
@@ -125,9 +125,8 @@ class CollisionResponse:
         for _ in range(CONTACT_SWEEPS if len(positions) <= ALL_PAIRS_MAX else 0):
             # A fish pushed off one body may be pushed into another: part what is still in
             # contact, from the shifted frame.
-            now = caps[:, :1] + shift[:, None, None, :]
-            gap, direction = _capsule_gaps(now[a], pads[a, :1], now[b], pads[b, :1], clear,
-                                           np.ones((len(a), 1), dtype=bool))
+            gap, direction = bodies.first_frame(shift).gaps(a, b, clear,
+                                                            np.ones((len(a), 1), dtype=bool))
             deficit = clear - gap[:, 0]
             still = deficit > 0
             if not still.any():
@@ -197,35 +196,58 @@ def _limited(shift: np.ndarray, limit: np.ndarray) -> np.ndarray:
     return shift * np.minimum(1.0, limit / np.maximum(size, 1e-300))[:, None]
 
 
-def _capsule_gaps(caps_a, pads_a, caps_b, pads_b, clear, valid):
-    """Least gap (P, H) m between the two capsules (ends (P, H, 3, 3), pads (P, H, 2)) of a
-    and of b, and the unit direction (P, H, 3) that parts them fastest (from b towards a).
-    Exact where the gap is below ``clear`` (P,) m and ``valid`` (P, H); elsewhere +inf (frames
-    not valid) or a lower bound (the capsules' bounding spheres), with no direction."""
-    centre_a = (caps_a[..., 1:, :] + caps_a[..., :-1, :]) / 2  # (P, H, 2, 3)
-    centre_b = (caps_b[..., 1:, :] + caps_b[..., :-1, :]) / 2
-    radius_a = np.linalg.norm(caps_a[..., 1:, :] - caps_a[..., :-1, :], axis=-1) / 2 + pads_a
-    radius_b = np.linalg.norm(caps_b[..., 1:, :] - caps_b[..., :-1, :], axis=-1) / 2 + pads_b
-    gap = np.linalg.norm(centre_a[:, :, :, None] - centre_b[:, :, None], axis=-1) - (
-        radius_a[:, :, :, None] + radius_b[:, :, None])  # (P, H, 2, 2)
-    gap = np.where(valid[..., None, None], gap, np.inf)
-    direction = np.zeros((*gap.shape, 3))
-    close = np.nonzero(gap < clear[:, None, None, None])
-    if len(close[0]):
-        r, t, p, q = close
-        off = closest_offset(caps_a[r, t, p], caps_a[r, t, p + 1], caps_b[r, t, q],
-                             caps_b[r, t, q + 1])
-        dist = np.linalg.norm(off, axis=-1)
-        gap[close] = dist - pads_a[r, t, p] - pads_b[r, t, q]
+class _Capsules:
+    """The two capsules of each of n fish over H frames: ends ``caps`` (n, H, 3, 3) and pads
+    (n, H, 2) m, with their bounding spheres (centres (n, H, 2, 3), radii (n, H, 2)), found
+    once a frame for every pair the fish is in."""
+
+    def __init__(self, caps: np.ndarray, pads: np.ndarray, centre=None, radius=None):
+        self.caps, self.pads = caps, pads
+        self.centre = (caps[..., 1:, :] + caps[..., :-1, :]) / 2 if centre is None else centre
+        if radius is None:
+            axis = caps[..., 1:, :] - caps[..., :-1, :]
+            radius = np.sqrt(np.einsum("...i,...i->...", axis, axis)) / 2 + pads
+        self.radius = radius
+
+    def first_frame(self, shift: np.ndarray) -> _Capsules:
+        """The capsules of the first frame only, every fish moved by ``shift`` (n, 3) m."""
+        move = shift[:, None, None, :]
+        return _Capsules(self.caps[:, :1] + move, self.pads[:, :1],
+                         self.centre[:, :1] + move, self.radius[:, :1])
+
+    def gaps(self, a: np.ndarray, b: np.ndarray, clear: np.ndarray, valid: np.ndarray):
+        """Least gap (P, H) m between the capsules of fish ``a`` (P,) and of fish ``b`` (P,),
+        and the unit direction (P, H, 3) that parts them fastest (from b towards a). Exact
+        where the gap is below ``clear`` (P,) m on frames ``valid`` (P, H); +inf elsewhere,
+        with no direction (a gap of at least ``clear`` never pushes)."""
+        off = self.centre[a][:, :, :, None] - self.centre[b][:, :, None]  # (P, H, 2, 2, 3)
+        reach = (self.radius[a][:, :, :, None] + self.radius[b][:, :, None]
+                 + clear[:, None, None, None])
+        # The bounding spheres' gap bounds the capsules' from below: only pairs of capsules
+        # whose spheres come within the clearance can push.
+        close = (np.einsum("...i,...i->...", off, off) < reach * reach) & valid[..., None, None]
+        gap = np.full(close.shape, np.inf)
+        direction = np.zeros((*close.shape[:2], 3))
+        r, t, p, q = np.nonzero(close)
+        if not len(r):
+            return gap[..., 0, 0], direction
+        fa, fb = a[r], b[r]
+        caps = self.caps
+        off = closest_offset(caps[fa, t, p], caps[fa, t, p + 1], caps[fb, t, q],
+                             caps[fb, t, q + 1])
+        dist = np.sqrt(np.einsum("...i,...i->...", off, off))
+        gap[r, t, p, q] = dist - self.pads[fa, t, p] - self.pads[fb, t, q]
         # Axes that touch give no direction: part the capsules' middles instead.
-        off = np.where((dist > 1e-9)[:, None], off, centre_a[r, t, p] - centre_b[r, t, q])
-        direction[close] = off / np.maximum(np.linalg.norm(off, axis=-1), 1e-300)[:, None]
-    flat = gap.reshape(*gap.shape[:2], 4)
-    best = flat.argmin(axis=-1)
-    least = np.take_along_axis(flat, best[..., None], axis=-1)[..., 0]
-    unit = np.take_along_axis(direction.reshape(*gap.shape[:2], 4, 3), best[..., None, None],
-                              axis=2)[..., 0, :]
-    return least, unit
+        off = np.where((dist > 1e-9)[:, None], off,
+                       self.centre[fa, t, p] - self.centre[fb, t, q])
+        unit = off / np.maximum(np.sqrt(np.einsum("...i,...i->...", off, off)), 1e-300)[:, None]
+        flat = gap.reshape(*close.shape[:2], 4)
+        best = flat.argmin(axis=-1)
+        least = np.take_along_axis(flat, best[..., None], axis=-1)[..., 0]
+        # The direction of the closest capsule pair of each (pair, frame) that has one.
+        chosen = (p * 2 + q) == best[r, t]
+        direction[r[chosen], t[chosen]] = unit[chosen]
+        return least, direction
 
 
 def remaining_boxes(db: SegmentDatabase) -> tuple[np.ndarray, np.ndarray]:
