@@ -18,7 +18,7 @@ from aquarium.motion.graph import PITCH_JUMP_MAX_RAD, build_graph
 from aquarium.motion.library import Segment, SegmentLibrary
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.scheduler_database import move_flip, move_segment
-from aquarium.motion.scheduler_recovery import recovery_move
+from aquarium.motion.scheduler_recovery import _path_slack, recovery_move
 from aquarium.motion.scheduler_tank import end_state
 from aquarium.motion.synthetic_library import swum_library
 from aquarium.pose import POSITION, RY, RZ, rotate_y, wrap_angle
@@ -213,3 +213,26 @@ def test_both_planners_reach_every_point_and_lookahead_is_faster():
             assert s.target[0] == -1, f"{planner} did not reach every point of set {i}"
             assert s.fallbacks == 0
     assert totals["lookahead"] < totals["greedy"]
+
+
+def test_recovery_path_extents_from_the_rim_equal_those_of_every_point():
+    """_path_slack reads a path's extent from the discs on its rim and its height range; the
+    extent of all its points, rotated one by one, is the independent answer (any heading)."""
+    paths = Scheduler(swum_graph(), 1, seed=0).paths
+    rng = np.random.default_rng(11)
+    n = 400
+    state = rng.integers(0, paths.first.shape[0], n)
+    heading = rng.uniform(-np.pi, np.pi, n)
+    scale = rng.uniform(0.5, 2.0, n)
+    start = rng.uniform(-0.2, 0.2, (n, 3))
+    lower, upper = np.full((n, 3), -0.45), np.full((n, 3), 0.45)
+    placed = rotate_y(paths.points[state], np.cos(heading)[:, None, None],
+                      np.sin(heading)[:, None, None])  # (n, P, M, 3)
+    s = scale[:, None, None, None]
+    pad = paths.pad[state]
+    low = (s * (placed - pad)).min(axis=2) + start[:, None]
+    high = (s * (placed + pad)).max(axis=2) + start[:, None]
+    slack_low, slack_high = _path_slack(paths, lower, upper, start, heading, state, scale)
+    assert paths.rim.shape[2] < paths.points.shape[2]
+    np.testing.assert_allclose(slack_low, low - lower[:, None], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(slack_high, upper[:, None] - high, rtol=0, atol=1e-12)

@@ -373,9 +373,39 @@ class RecoveryPaths:
     pad: np.ndarray
     orbits: Orbits
 
+    def __post_init__(self):
+        self.rim, self.rim_radius, self.height = _path_extents(self.points, self.pad)
+
     @property
     def n_paths(self) -> int:
         return self.first.shape[1]
+
+
+def _path_extents(points: np.ndarray, pad: np.ndarray):
+    """What a path's extent at any heading depends on, for points (B, P, M, 3) and pads
+    (B, P, M, 3): the horizontal discs (centres (B, P, R, 2) x, z and radii (B, P, R)) that
+    no other disc of the path contains, and the path's lowest and highest height (B, P, 2).
+
+    Rotation about y leaves heights alone, and the extreme of a disc along any horizontal
+    direction is never beyond that of a disc containing it, so these give the same extents as
+    all the points, from the few on the path's rim (about a tenth of them here)."""
+    height = np.stack([(points[..., 1] - pad[..., 1]).min(axis=-1),
+                       (points[..., 1] + pad[..., 1]).max(axis=-1)], axis=-1)
+    xz, radius = points[..., [0, 2]], pad[..., 0]
+    gap = np.linalg.norm(xz[..., :, None, :] - xz[..., None, :, :], axis=-1)  # (B, P, M, M)
+    inside = gap + radius[..., :, None] <= radius[..., None, :]
+    # Of equal discs only the first is kept: i is dropped when inside a j that is not inside
+    # i, or inside an equal j that comes before it.
+    m = points.shape[2]
+    earlier = np.arange(m)[:, None] > np.arange(m)[None, :]
+    dropped = (inside & (~np.swapaxes(inside, -1, -2) | earlier)).any(axis=-1)  # (B, P, M)
+    width = max(int((~dropped).sum(axis=-1).max()), 1)
+    # The kept points first, padded by repeating the first kept one (which changes no extent).
+    order = np.argsort(dropped, axis=-1, kind="stable")[..., :width]
+    kept = np.take_along_axis(~dropped, order, axis=-1)
+    order = np.where(kept, order, order[..., :1])
+    centre = np.take_along_axis(xz, order[..., None], axis=2)
+    return centre, np.take_along_axis(radius, order, axis=-1), height
 
 
 def _state_distance(db: SegmentDatabase, has_orbit: np.ndarray) -> np.ndarray:
@@ -628,9 +658,14 @@ def _path_slack(paths, lower, upper, start, heading, state, scale):
     """Room (n, P, 3), (n, P, 3) m between each recovery path of ``state`` placed at
     ``start`` and ``heading`` and the box's lower and upper faces (negative: outside)."""
     cos, sin = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
-    placed = rotate_y(paths.points[state], cos, sin)  # (n, P, M, 3)
-    pad = paths.pad[state]
-    s = scale[:, None, None, None]
-    low = (s * (placed - pad)).min(axis=2) + start[:, None, :]
-    high = (s * (placed + pad)).max(axis=2) + start[:, None, :]
-    return low - lower[:, None, :], upper[:, None, :] - high
+    rim, radius = paths.rim[state], paths.rim_radius[state]  # (n, P, R, 2), (n, P, R)
+    # rotate_y's x and z of the rim's centres.
+    x = cos * rim[..., 0] + sin * rim[..., 1]
+    z = cos * rim[..., 1] - sin * rim[..., 0]
+    height = paths.height[state]  # (n, P, 2)
+    low = np.stack([(x - radius).min(axis=2), height[..., 0], (z - radius).min(axis=2)], axis=-1)
+    high = np.stack([(x + radius).max(axis=2), height[..., 1], (z + radius).max(axis=2)],
+                    axis=-1)
+    s = scale[:, None, None]
+    return (s * low + start[:, None, :]) - lower[:, None, :], upper[:, None, :] - (
+        s * high + start[:, None, :])
