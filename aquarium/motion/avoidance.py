@@ -229,19 +229,21 @@ class Avoidance:
                       axis=-1)  # (n, W, M)
         a, wc, b = np.nonzero(meet)
         if len(a):
-            ca, ob = c[a, wc], o[a, b]  # (P, H, 3, 3)
             both = cvalid[a, wc] & jvalid[a, b]  # (P, H)
-            # Bounding spheres of the capsules: centre, half-length plus pad; (P, H, 2, 2).
-            cc, oc = (ca[..., 1:, :] + ca[..., :-1, :]) / 2, (ob[..., 1:, :] + ob[..., :-1, :]) / 2
-            cr = np.linalg.norm(ca[..., 1:, :] - ca[..., :-1, :], axis=-1) / 2 + cpad[a, wc]
-            orad = np.linalg.norm(ob[..., 1:, :] - ob[..., :-1, :], axis=-1) / 2 + opad[a, b]
-            gap = np.linalg.norm(cc[:, :, :, None] - oc[:, :, None], axis=-1) - (
-                cr[:, :, :, None] + orad[:, :, None])
+            # Bounding spheres of the capsules (centre, half-length plus pad), found once per
+            # candidate and per plan, then paired: (P, H, 2, 2).
+            c_centre, c_radius = bounding_spheres(c, cpad)
+            o_centre, o_radius = bounding_spheres(o, opad)
+            off = c_centre[a, wc][:, :, :, None] - o_centre[a, b][:, :, None]
+            gap = np.sqrt(np.einsum("...i,...i->...", off, off)) - (
+                c_radius[a, wc][:, :, :, None] + o_radius[a, b][:, :, None])
             close = np.nonzero((gap < margin[a, None, None, None]) & both[..., None, None])
             if len(close[0]):
                 r, t, p, q = close
-                exact = segment_distance(ca[r, t, p], ca[r, t, p + 1], ob[r, t, q], ob[r, t, q + 1])
-                gap[close] = exact - cpad[a[r], wc[r], t, p] - opad[a[r], b[r], t, q]
+                ar, wr, br = a[r], wc[r], b[r]
+                exact = segment_distance(c[ar, wr, t, p], c[ar, wr, t, p + 1], o[ar, br, t, q],
+                                         o[ar, br, t, q + 1])
+                gap[close] = exact - cpad[ar, wr, t, p] - opad[ar, br, t, q]
             gap = np.where(both, gap.min(axis=(2, 3)), np.inf)  # (P, H)
             # nonzero lists the pairs in (chooser, candidate) order: reduce each run at once.
             pair = a * w + wc
@@ -253,6 +255,14 @@ class Avoidance:
         depth = np.minimum(per_frame, 0.0).sum(axis=2)
         score = np.where(least >= 0, least, depth)
         return np.where(moves >= 0, score, -np.inf)
+
+
+def bounding_spheres(points: np.ndarray, pad: np.ndarray):
+    """Centres (..., 2, 3) and radii (..., 2) m of the spheres around the two capsules with
+    ends ``points`` (..., 3, 3) and pads (..., 2)."""
+    axis = points[..., 1:, :] - points[..., :-1, :]
+    return ((points[..., 1:, :] + points[..., :-1, :]) / 2,
+            np.sqrt(np.einsum("...i,...i->...", axis, axis)) / 2 + pad)
 
 
 def capsule_box(points: np.ndarray, pad: np.ndarray, valid: np.ndarray):
