@@ -131,3 +131,12 @@ def test_overlaps_begin_only_where_the_later_chooser_had_no_clear_move():
             checked += 1
         previous = pairs
     assert checked >= 3
+
+
+def test_fish_start_clear_of_each_other():
+    # 30 fish of 0.2 m fill a few per cent of the default tank: there is room for every start
+    # pose to be clear (before the first pose was tested, 3 of these 8 seeds began with a pair
+    # inside each other).
+    for seed in range(8):
+        s = Scheduler(default_graph(), 30, seed=seed, body_length=0.2)
+        assert len(overlapping_pairs(s.poses, s.body_length)) == 0, seed

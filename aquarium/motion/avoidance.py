@@ -182,6 +182,8 @@ class Avoidance:
         where: Placements,
         margin: np.ndarray | None = None,
         give: np.ndarray | None = None,
+        first_frame: int = 1,
+        frames: int = HORIZON,
     ) -> np.ndarray:
         """Clearance (n, W) float64 of each candidate move (n, W) of n choosers, placed at G
         ``start`` (n, 3) with heading cos / sin (n,) and ``scale`` (n,), against the plans of
@@ -196,16 +198,21 @@ class Avoidance:
         ``give`` (n,) m a frame, when given, is how fast pushes can part the chooser from a
         plan (:mod:`aquarium.motion.collision_response`): the gap m frames on counts
         ``give (m + 1)`` more, so that a move whose overlap the pushes can undo before it
-        happens counts as clear."""
+        happens counts as clear.
+
+        The candidate's frames from ``first_frame`` on are tested, its frame ``first_frame + m``
+        against the plans' rows ``m`` frames on from ``where.row``: 1 for a fish at a segment's
+        end (frame 0 is the joint pose, shown already), 0 for one being placed; at most
+        ``frames`` of them."""
         db = self.database
         n, w = moves.shape
         seg, flip = move_segment(np.maximum(moves, 0)), move_flip(np.maximum(moves, 0))
         length = db.length[seg]
-        h = int(min(HORIZON, length.max() - 1)) if n else 0
+        h = int(min(frames, length.max() - first_frame)) if n else 0
         m = np.arange(h)
-        # The candidate's frame 1 + m is shown m frames from now (frame 0 is the joint pose).
-        crow = db.offset[seg][..., None] + np.minimum(1 + m, length[..., None] - 1)  # (n, W, H)
-        cvalid = ((1 + m) < length[..., None]) & (moves >= 0)[..., None]
+        shown = first_frame + m  # the candidate's frames, m frames from now
+        crow = db.offset[seg][..., None] + np.minimum(shown, length[..., None] - 1)  # (n, W, H)
+        cvalid = (shown < length[..., None]) & (moves >= 0)[..., None]
         c = self.placed_capsules(crow, start[:, None, None, None], cos[:, None, None, None],
                                  sin[:, None, None, None], scale[:, None, None, None],
                                  flip[..., None, None])  # (n, W, H, 3, 3)

@@ -32,8 +32,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from aquarium.motion.avoidance import Avoidance, Placements, capsule_box
-from aquarium.motion.body_clearance import closest_offset
+from aquarium.motion.avoidance import Avoidance, Placements, bounding_spheres, capsule_box
+from aquarium.motion.body_clearance import HALF_WIDTH_BL, centreline_offset, closest_offset
 from aquarium.motion.scheduler_database import SegmentDatabase
 
 # Planned frames looked ahead (0.2 s at 30 fps): the nudges start a few frames before a
@@ -53,6 +53,11 @@ CROWD_EVERY = 3
 CONTACT_SWEEPS = 3
 # Bodies in contact are pushed at most this many of the library's largest steps a frame.
 CONTACT_STEPS = 1.0
+# ... and bodies (centrelines) still overlapping after that at most this many more.
+EXACT_STEPS = 1.0
+# Gap kept between the bodies themselves in that last pass (body lengths): above rounding,
+# far below what shows.
+EXACT_CLEARANCE_BL = 0.01
 
 
 class CollisionResponse:
@@ -66,13 +71,15 @@ class CollisionResponse:
         self.remaining_low, self.remaining_high = remaining_boxes(db)
 
     def pushes(self, where: Placements, positions: np.ndarray, body_length: np.ndarray,
-               frame: int, bounds=None) -> tuple[np.ndarray, np.ndarray]:
+               frame: int, bounds=None, centrelines=None) -> tuple[np.ndarray, np.ndarray]:
         """Fish to push (n,) int64 and their displacements (n, 3) m this frame; ``positions``
         (K, 3) are the G shown this frame, ``body_length`` (K,) m. ``bounds(fish, contact)``,
         when given, answers the least and greatest shift (m, 3), (m, 3) each of ``fish`` (m,)
         may take, ``contact`` (m,) bool where it is in contact (each side of 0: the scheduler's
         box and tank rule); a fish held back by them
-        leaves the rest of a contact to the other fish of the pair (the sweeps)."""
+        leaves the rest of a contact to the other fish of the pair (the sweeps).
+        ``centrelines(fish)``, when given, answers the centrelines (m, J, 3) m of ``fish``
+        (m,) as shown this frame, for the last, exact pass over bodies in contact."""
         none = np.zeros(0, dtype=np.int64), np.zeros((0, 3))
         i, j = self._pairs(where, positions, body_length, frame)
         if not len(i):
@@ -86,6 +93,7 @@ class CollisionResponse:
         meet = np.all((lo[a] <= hi[b] + clear[:, None]) & (lo[b] <= hi[a] + clear[:, None]),
                       axis=1)
         a, b, clear = a[meet], b[meet], clear[meet]
+        near = a, b  # the pairs a shift can bring into contact this frame
         if not len(a):
             return none
         bodies = _Capsules(caps, pads)
@@ -112,7 +120,7 @@ class CollisionResponse:
         # PUSH_BL_PER_S.
         contact = np.zeros(len(fish), dtype=bool)
         contact[a[touching]] = contact[b[touching]] = True
-        limit = np.where(contact, self.largest_push(where.scale[fish]),
+        limit = np.where(contact, CONTACT_STEPS * self.max_step * where.scale[fish],
                          PUSH_BL_PER_S * body_length[fish] / self.fps)
         shift = _limited(shift, limit)
         least = most = None
@@ -137,14 +145,65 @@ class CollisionResponse:
             shift = _limited(shift, limit)
             if least is not None:
                 shift = np.clip(shift, least, most)
+        if centrelines is not None and len(positions) <= ALL_PAIRS_MAX:
+            shift = self._part_bodies(shift, bodies, *near, fish, centrelines, body_length,
+                                      limit + self.max_step * EXACT_STEPS * where.scale[fish],
+                                      least, most)
         moved = np.flatnonzero(np.any(shift != 0, axis=1))
         return fish[moved], shift[moved]
+
+    def _part_bodies(self, shift, bodies, a, b, fish, centrelines, body_length, limit, least,
+                     most):
+        """``shift`` (n, 3) m of ``fish`` (n,) with those of the pairs ``a``, ``b`` (P,)
+        (indices into fish) whose bodies, as shown after it, still overlap parted by their
+        centrelines' deficit, each fish's shift held to ``limit`` (n,) m and to ``least``,
+        ``most``. Only pairs whose shifted capsules (``bodies``, frame 0) meet can overlap.
+
+        The capsules hold each body with room to spare (pads for the bend), so pushes that
+        part capsules at up to CONTACT_STEPS a frame can fall short only where the capsules
+        close faster (a tail swept into a neighbour as a segment starts, at up to a third of
+        a body length a frame in the libraries here); the bodies themselves are then a few
+        millimetres apart from touching, which one more library step (EXACT_STEPS) parts."""
+        lengths = body_length[fish]
+        need = (HALF_WIDTH_BL + EXACT_CLEARANCE_BL / 2) * (lengths[a] + lengths[b])
+        mass = lengths ** 3
+        share_a = (mass[b] / (mass[a] + mass[b]))[:, None]
+        # A capsule holds its piece of the body's tube (half-width plus the bend's stray), so
+        # the centrelines are at least the capsules' gap plus both half-widths apart.
+        room = need - HALF_WIDTH_BL * (lengths[a] + lengths[b])
+        joints = None
+        for _ in range(CONTACT_SWEEPS):
+            gap, _ = bodies.first_frame(shift).gaps(a, b, room, np.ones((len(a), 1), bool))
+            meet = np.flatnonzero(gap[:, 0] < room)
+            if not len(meet):
+                break
+            pa, pb = a[meet], b[meet]
+            if joints is None:
+                joints = centrelines(fish)  # (n, J, 3)
+            now_a = joints[pa] + shift[pa][:, None]
+            now_b = joints[pb] + shift[pb][:, None]
+            off = centreline_offset(now_a, now_b)  # (m, 3), from b towards a
+            dist = np.sqrt(np.einsum("pi,pi->p", off, off))
+            deficit = need[meet] - dist
+            still = deficit > 0
+            if not still.any():
+                break
+            # Axes that touch give no direction: part the fish's snouts instead.
+            apart = np.where((dist > 1e-9)[:, None], off, now_a[:, 0] - now_b[:, 0])
+            unit = apart / np.maximum(np.linalg.norm(apart, axis=1), 1e-300)[:, None]
+            part = deficit[still, None] * unit[still]
+            np.add.at(shift, pa[still], part * share_a[meet][still])
+            np.add.at(shift, pb[still], part * (share_a[meet][still] - 1))
+            shift = _limited(shift, limit)
+            if least is not None:
+                shift = np.clip(shift, least, most)
+        return shift
 
     def largest_push(self, scale: np.ndarray) -> np.ndarray:
         """(n,) m: the most a fish of ``scale`` (n,) (body length over the library's) is pushed
         in a frame, in contact; the anticipating nudge is smaller. A shown pose moves at most
         this much more a frame than the library's own steps."""
-        return CONTACT_STEPS * self.max_step * np.asarray(scale)
+        return (CONTACT_STEPS + EXACT_STEPS) * self.max_step * np.asarray(scale)
 
     def _plans(self, where: Placements, fish: np.ndarray):
         """Capsule ends (n, H, 3, 3), pads (n, H, 2) m and validity (n, H) of the planned frames
@@ -203,11 +262,9 @@ class _Capsules:
 
     def __init__(self, caps: np.ndarray, pads: np.ndarray, centre=None, radius=None):
         self.caps, self.pads = caps, pads
-        self.centre = (caps[..., 1:, :] + caps[..., :-1, :]) / 2 if centre is None else centre
-        if radius is None:
-            axis = caps[..., 1:, :] - caps[..., :-1, :]
-            radius = np.sqrt(np.einsum("...i,...i->...", axis, axis)) / 2 + pads
-        self.radius = radius
+        if centre is None:
+            centre, radius = bounding_spheres(caps, pads)
+        self.centre, self.radius = centre, radius
 
     def first_frame(self, shift: np.ndarray) -> _Capsules:
         """The capsules of the first frame only, every fish moved by ``shift`` (n, 3) m."""

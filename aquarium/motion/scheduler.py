@@ -29,9 +29,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from aquarium.body.skeleton import joint_positions
 from aquarium.errors import AquariumError
 from aquarium.motion import fish_random
 from aquarium.motion.avoidance import ALL_PAIRS_MAX, Avoidance, Placements
+from aquarium.motion.avoidance import HORIZON as AVOID_HORIZON
 from aquarium.motion.collision_response import PUSH_BL_PER_S, CollisionResponse
 from aquarium.motion.control_points import ARRIVE_RADIUS_M, ControlQueues
 from aquarium.motion.graph import SegmentGraph, build_graph
@@ -74,7 +76,8 @@ MIN_ACCEPTANCE = 0.05
 # Moves tested in the second round for a fish whose first draws all failed (see _choose_any).
 SEARCH_MOVES = 32
 START_TRIES = 200
-# Start draws a fish retries while its first segment would meet another fish's.
+# Start draws a fish retries while its first segment would meet another fish's (as many again
+# while its first pose would).
 START_AVOID_TRIES = 20
 # Candidates a seeking fish tests for clearance, best planned first (see _choose_steered).
 STEER_OPTIONS = 8
@@ -484,7 +487,7 @@ class Scheduler:
         of :meth:`_push_bounds`."""
         fish, shift = self.response.pushes(self.placements(), self._poses[:, POSITION],
                                            self.body_length, self.frame_index,
-                                           self._push_bounds)
+                                           self._push_bounds, self._centrelines)
         if not len(fish):
             return
         self._end_slack_low[fish] += shift
@@ -492,6 +495,10 @@ class Scheduler:
         self.origin[fish] += shift
         self.next_origin[fish] += shift
         self._poses[fish, GX : GZ + 1] += shift
+
+    def _centrelines(self, fish: np.ndarray) -> np.ndarray:
+        """(n, J, 3) m the centrelines of ``fish`` (n,) as shown now."""
+        return joint_positions(self._poses[fish], self.body_length[fish])
 
     def _push_bounds(self, fish: np.ndarray, contact: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The least and greatest shift (n, 3), (n, 3) m each of ``fish`` (n,) may be pushed by
@@ -671,19 +678,16 @@ class Scheduler:
             return None
         return PUSH_BL_PER_S * self.body_length[fish] / self.database.fps
 
-    def _start_clear(self, fish: np.ndarray) -> np.ndarray:
-        """(n,) bool: the first segments just entered by ``fish`` (shown from frame 0 now) keep
-        clear of every other fish's plan (fish not placed yet have none: rows past their
-        ends)."""
-        plans = self.placements()
-        # The test compares a move's frame 1 + m with the others' rows m frames after the
-        # choice; a starter shows its frame 1 one frame from now, when the others show row + 1.
-        where = Placements(plans.origin, plans.cos, plans.sin, plans.scale, plans.flip,
-                           plans.row + 1, plans.end_row)
+    def _start_clear(self, fish: np.ndarray, frames: int) -> np.ndarray:
+        """(n,) bool: the first ``frames`` frames of the segments just entered by ``fish``
+        (shown from frame 0 now) keep clear of every other fish's plan (fish not placed yet
+        have none: rows past their ends)."""
+        where = self.placements()
         near = self.avoidance.neighbours(fish, where, self.origin, self.frame_index,
                                          self.database.max_step)
         gap = self.avoidance.clearance(self.origin[fish], self.cos[fish], self.sin[fish],
-                                       self.scale[fish], self.moves[fish][:, None], near, where)
+                                       self.scale[fish], self.moves[fish][:, None], near, where,
+                                       first_frame=0, frames=frames)
         return gap[:, 0] >= 0
 
     def _candidates_allowed(self, fish: np.ndarray, candidates: np.ndarray) -> np.ndarray:
@@ -860,8 +864,11 @@ class Scheduler:
             if found.any():
                 pick = self._choose_random(f[found], state[found])
                 self._enter(f[found], pick, first_frame=0)
-                if self.avoidance is not None and try_ < START_AVOID_TRIES:
-                    found[found] = self._start_clear(f[found])
+                if self.avoidance is not None and try_ < 2 * START_AVOID_TRIES:
+                    # The whole first segment clear, else at least the first pose (in a
+                    # crowd the plans of a second or two leave little room), else anywhere.
+                    found[found] = self._start_clear(
+                        f[found], AVOID_HORIZON if try_ < START_AVOID_TRIES else 1)
             pending = pending[~found]
             if not len(pending):
                 return
