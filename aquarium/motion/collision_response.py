@@ -55,6 +55,7 @@ CONTACT_SWEEPS = 3
 CONTACT_STEPS = 1.0
 # ... and bodies (centrelines) still overlapping after that at most this many more.
 EXACT_STEPS = 1.0
+EXACT_SWEEPS = 3
 # Gap kept between the bodies themselves in that last pass (body lengths): above rounding,
 # far below what shows.
 EXACT_CLEARANCE_BL = 0.01
@@ -93,11 +94,11 @@ class CollisionResponse:
         meet = np.all((lo[a] <= hi[b] + clear[:, None]) & (lo[b] <= hi[a] + clear[:, None]),
                       axis=1)
         a, b, clear = a[meet], b[meet], clear[meet]
-        near = a, b  # the pairs a shift can bring into contact this frame
         if not len(a):
             return none
         bodies = _Capsules(caps, pads)
         gap, direction = bodies.gaps(a, b, clear, valid[a] & valid[b])  # (P, H), (P, H, 3)
+        near = a, b, gap[:, 0]  # the pairs a shift can bring into contact, their gaps now
         # Closing the deficit at frame m by then takes deficit / (m + 1) a frame from now.
         rate = (clear[:, None] - gap) / np.arange(1, gap.shape[1] + 1)
         worst = rate.argmax(axis=1)
@@ -152,12 +153,14 @@ class CollisionResponse:
         moved = np.flatnonzero(np.any(shift != 0, axis=1))
         return fish[moved], shift[moved]
 
-    def _part_bodies(self, shift, bodies, a, b, fish, centrelines, body_length, limit, least,
-                     most):
+    def _part_bodies(self, shift, bodies, a, b, gap, fish, centrelines, body_length, limit,
+                     least, most):
         """``shift`` (n, 3) m of ``fish`` (n,) with those of the pairs ``a``, ``b`` (P,)
         (indices into fish) whose bodies, as shown after it, still overlap parted by their
         centrelines' deficit, each fish's shift held to ``limit`` (n,) m and to ``least``,
-        ``most``. Only pairs whose shifted capsules (``bodies``, frame 0) meet can overlap.
+        ``most``. Only pairs whose shifted capsules (``bodies``, frame 0) meet can overlap,
+        and only pairs whose capsules' ``gap`` (P,) m (a lower bound) before the shift is
+        within the two fish's shifts can meet.
 
         The capsules hold each body with room to spare (pads for the bend), so pushes that
         part capsules at up to CONTACT_STEPS a frame can fall short only where the capsules
@@ -172,9 +175,12 @@ class CollisionResponse:
         # the centrelines are at least the capsules' gap plus both half-widths apart.
         room = need - HALF_WIDTH_BL * (lengths[a] + lengths[b])
         joints = None
-        for _ in range(CONTACT_SWEEPS):
-            gap, _ = bodies.first_frame(shift).gaps(a, b, room, np.ones((len(a), 1), bool))
-            meet = np.flatnonzero(gap[:, 0] < room)
+        for _ in range(EXACT_SWEEPS):
+            size = np.sqrt(np.einsum("ni,ni->n", shift, shift))
+            maybe = np.flatnonzero(gap < room + size[a] + size[b])
+            now, _ = bodies.first_frame(shift).gaps(a[maybe], b[maybe], room[maybe],
+                                                    np.ones((len(maybe), 1), bool))
+            meet = maybe[now[:, 0] < room[maybe]]
             if not len(meet):
                 break
             pa, pb = a[meet], b[meet]
@@ -275,19 +281,20 @@ class _Capsules:
     def gaps(self, a: np.ndarray, b: np.ndarray, clear: np.ndarray, valid: np.ndarray):
         """Least gap (P, H) m between the capsules of fish ``a`` (P,) and of fish ``b`` (P,),
         and the unit direction (P, H, 3) that parts them fastest (from b towards a). Exact
-        where the gap is below ``clear`` (P,) m on frames ``valid`` (P, H); +inf elsewhere,
-        with no direction (a gap of at least ``clear`` never pushes)."""
+        where the gap is below ``clear`` (P,) m on frames ``valid`` (P, H), with its
+        direction; elsewhere a lower bound (the capsules' bounding spheres' gap, which never
+        pushes) with none, and +inf on frames not valid."""
         off = self.centre[a][:, :, :, None] - self.centre[b][:, :, None]  # (P, H, 2, 2, 3)
-        reach = (self.radius[a][:, :, :, None] + self.radius[b][:, :, None]
-                 + clear[:, None, None, None])
+        radii = self.radius[a][:, :, :, None] + self.radius[b][:, :, None]
         # The bounding spheres' gap bounds the capsules' from below: only pairs of capsules
         # whose spheres come within the clearance can push.
-        close = (np.einsum("...i,...i->...", off, off) < reach * reach) & valid[..., None, None]
-        gap = np.full(close.shape, np.inf)
+        gap = np.sqrt(np.einsum("...i,...i->...", off, off)) - radii
+        gap[~valid] = np.inf
+        close = gap < clear[:, None, None, None]
         direction = np.zeros((*close.shape[:2], 3))
         r, t, p, q = np.nonzero(close)
         if not len(r):
-            return gap[..., 0, 0], direction
+            return gap.min(axis=(2, 3)), direction
         fa, fb = a[r], b[r]
         caps = self.caps
         off = closest_offset(caps[fa, t, p], caps[fa, t, p + 1], caps[fb, t, q],
