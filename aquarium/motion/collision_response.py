@@ -32,8 +32,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from aquarium.motion.avoidance import Avoidance, Placements, capsule_box
-from aquarium.motion.body_clearance import closest_offset
+from aquarium.motion.avoidance import Avoidance, Placements, bounding_spheres, capsule_box
+from aquarium.motion.body_clearance import HALF_WIDTH_BL, centreline_offset, closest_offset
 from aquarium.motion.scheduler_database import SegmentDatabase
 
 # Planned frames looked ahead (0.2 s at 30 fps): the nudges start a few frames before a
@@ -53,6 +53,12 @@ CROWD_EVERY = 3
 CONTACT_SWEEPS = 3
 # Bodies in contact are pushed at most this many of the library's largest steps a frame.
 CONTACT_STEPS = 1.0
+# ... and bodies (centrelines) still overlapping after that at most this many more.
+EXACT_STEPS = 1.0
+EXACT_SWEEPS = 3
+# Gap kept between the bodies themselves in that last pass (body lengths): above rounding,
+# far below what shows.
+EXACT_CLEARANCE_BL = 0.01
 
 
 class CollisionResponse:
@@ -66,13 +72,15 @@ class CollisionResponse:
         self.remaining_low, self.remaining_high = remaining_boxes(db)
 
     def pushes(self, where: Placements, positions: np.ndarray, body_length: np.ndarray,
-               frame: int, bounds=None) -> tuple[np.ndarray, np.ndarray]:
+               frame: int, bounds=None, centrelines=None) -> tuple[np.ndarray, np.ndarray]:
         """Fish to push (n,) int64 and their displacements (n, 3) m this frame; ``positions``
         (K, 3) are the G shown this frame, ``body_length`` (K,) m. ``bounds(fish, contact)``,
         when given, answers the least and greatest shift (m, 3), (m, 3) each of ``fish`` (m,)
         may take, ``contact`` (m,) bool where it is in contact (each side of 0: the scheduler's
         box and tank rule); a fish held back by them
-        leaves the rest of a contact to the other fish of the pair (the sweeps)."""
+        leaves the rest of a contact to the other fish of the pair (the sweeps).
+        ``centrelines(fish)``, when given, answers the centrelines (m, J, 3) m of ``fish``
+        (m,) as shown this frame, for the last, exact pass over bodies in contact."""
         none = np.zeros(0, dtype=np.int64), np.zeros((0, 3))
         i, j = self._pairs(where, positions, body_length, frame)
         if not len(i):
@@ -88,8 +96,9 @@ class CollisionResponse:
         a, b, clear = a[meet], b[meet], clear[meet]
         if not len(a):
             return none
-        gap, direction = _capsule_gaps(caps[a], pads[a], caps[b], pads[b], clear,
-                                       valid[a] & valid[b])  # (P, H), (P, H, 3)
+        bodies = _Capsules(caps, pads)
+        gap, direction = bodies.gaps(a, b, clear, valid[a] & valid[b])  # (P, H), (P, H, 3)
+        near = a, b, gap[:, 0]  # the pairs a shift can bring into contact, their gaps now
         # Closing the deficit at frame m by then takes deficit / (m + 1) a frame from now.
         rate = (clear[:, None] - gap) / np.arange(1, gap.shape[1] + 1)
         worst = rate.argmax(axis=1)
@@ -112,7 +121,7 @@ class CollisionResponse:
         # PUSH_BL_PER_S.
         contact = np.zeros(len(fish), dtype=bool)
         contact[a[touching]] = contact[b[touching]] = True
-        limit = np.where(contact, self.largest_push(where.scale[fish]),
+        limit = np.where(contact, CONTACT_STEPS * self.max_step * where.scale[fish],
                          PUSH_BL_PER_S * body_length[fish] / self.fps)
         shift = _limited(shift, limit)
         least = most = None
@@ -125,9 +134,8 @@ class CollisionResponse:
         for _ in range(CONTACT_SWEEPS if len(positions) <= ALL_PAIRS_MAX else 0):
             # A fish pushed off one body may be pushed into another: part what is still in
             # contact, from the shifted frame.
-            now = caps[:, :1] + shift[:, None, None, :]
-            gap, direction = _capsule_gaps(now[a], pads[a, :1], now[b], pads[b, :1], clear,
-                                           np.ones((len(a), 1), dtype=bool))
+            gap, direction = bodies.first_frame(shift).gaps(a, b, clear,
+                                                            np.ones((len(a), 1), dtype=bool))
             deficit = clear - gap[:, 0]
             still = deficit > 0
             if not still.any():
@@ -138,14 +146,70 @@ class CollisionResponse:
             shift = _limited(shift, limit)
             if least is not None:
                 shift = np.clip(shift, least, most)
+        if centrelines is not None and len(positions) <= ALL_PAIRS_MAX:
+            shift = self._part_bodies(shift, bodies, *near, fish, centrelines, body_length,
+                                      limit + self.max_step * EXACT_STEPS * where.scale[fish],
+                                      least, most)
         moved = np.flatnonzero(np.any(shift != 0, axis=1))
         return fish[moved], shift[moved]
+
+    def _part_bodies(self, shift, bodies, a, b, gap, fish, centrelines, body_length, limit,
+                     least, most):
+        """``shift`` (n, 3) m of ``fish`` (n,) with those of the pairs ``a``, ``b`` (P,)
+        (indices into fish) whose bodies, as shown after it, still overlap parted by their
+        centrelines' deficit, each fish's shift held to ``limit`` (n,) m and to ``least``,
+        ``most``. Only pairs whose shifted capsules (``bodies``, frame 0) meet can overlap,
+        and only pairs whose capsules' ``gap`` (P,) m (a lower bound) before the shift is
+        within the two fish's shifts can meet.
+
+        The capsules hold each body with room to spare (pads for the bend), so pushes that
+        part capsules at up to CONTACT_STEPS a frame can fall short only where the capsules
+        close faster (a tail swept into a neighbour as a segment starts, at up to a third of
+        a body length a frame in the libraries here); the bodies themselves are then a few
+        millimetres apart from touching, which one more library step (EXACT_STEPS) parts."""
+        lengths = body_length[fish]
+        need = (HALF_WIDTH_BL + EXACT_CLEARANCE_BL / 2) * (lengths[a] + lengths[b])
+        mass = lengths ** 3
+        share_a = (mass[b] / (mass[a] + mass[b]))[:, None]
+        # A capsule holds its piece of the body's tube (half-width plus the bend's stray), so
+        # the centrelines are at least the capsules' gap plus both half-widths apart.
+        room = need - HALF_WIDTH_BL * (lengths[a] + lengths[b])
+        joints = None
+        for _ in range(EXACT_SWEEPS):
+            size = np.sqrt(np.einsum("ni,ni->n", shift, shift))
+            maybe = np.flatnonzero(gap < room + size[a] + size[b])
+            now, _ = bodies.first_frame(shift).gaps(a[maybe], b[maybe], room[maybe],
+                                                    np.ones((len(maybe), 1), bool))
+            meet = maybe[now[:, 0] < room[maybe]]
+            if not len(meet):
+                break
+            pa, pb = a[meet], b[meet]
+            if joints is None:
+                joints = centrelines(fish)  # (n, J, 3)
+            now_a = joints[pa] + shift[pa][:, None]
+            now_b = joints[pb] + shift[pb][:, None]
+            off = centreline_offset(now_a, now_b)  # (m, 3), from b towards a
+            dist = np.sqrt(np.einsum("pi,pi->p", off, off))
+            deficit = need[meet] - dist
+            still = deficit > 0
+            if not still.any():
+                break
+            # Axes that touch give no direction: part the fish's snouts instead.
+            apart = np.where((dist > 1e-9)[:, None], off, now_a[:, 0] - now_b[:, 0])
+            unit = apart / np.maximum(np.linalg.norm(apart, axis=1), 1e-300)[:, None]
+            part = deficit[still, None] * unit[still]
+            np.add.at(shift, pa[still], part * share_a[meet][still])
+            np.add.at(shift, pb[still], part * (share_a[meet][still] - 1))
+            shift = _limited(shift, limit)
+            if least is not None:
+                shift = np.clip(shift, least, most)
+        return shift
 
     def largest_push(self, scale: np.ndarray) -> np.ndarray:
         """(n,) m: the most a fish of ``scale`` (n,) (body length over the library's) is pushed
         in a frame, in contact; the anticipating nudge is smaller. A shown pose moves at most
         this much more a frame than the library's own steps."""
-        return CONTACT_STEPS * self.max_step * np.asarray(scale)
+        return (CONTACT_STEPS + EXACT_STEPS) * self.max_step * np.asarray(scale)
 
     def _plans(self, where: Placements, fish: np.ndarray):
         """Capsule ends (n, H, 3, 3), pads (n, H, 2) m and validity (n, H) of the planned frames
@@ -197,35 +261,57 @@ def _limited(shift: np.ndarray, limit: np.ndarray) -> np.ndarray:
     return shift * np.minimum(1.0, limit / np.maximum(size, 1e-300))[:, None]
 
 
-def _capsule_gaps(caps_a, pads_a, caps_b, pads_b, clear, valid):
-    """Least gap (P, H) m between the two capsules (ends (P, H, 3, 3), pads (P, H, 2)) of a
-    and of b, and the unit direction (P, H, 3) that parts them fastest (from b towards a).
-    Exact where the gap is below ``clear`` (P,) m and ``valid`` (P, H); elsewhere +inf (frames
-    not valid) or a lower bound (the capsules' bounding spheres), with no direction."""
-    centre_a = (caps_a[..., 1:, :] + caps_a[..., :-1, :]) / 2  # (P, H, 2, 3)
-    centre_b = (caps_b[..., 1:, :] + caps_b[..., :-1, :]) / 2
-    radius_a = np.linalg.norm(caps_a[..., 1:, :] - caps_a[..., :-1, :], axis=-1) / 2 + pads_a
-    radius_b = np.linalg.norm(caps_b[..., 1:, :] - caps_b[..., :-1, :], axis=-1) / 2 + pads_b
-    gap = np.linalg.norm(centre_a[:, :, :, None] - centre_b[:, :, None], axis=-1) - (
-        radius_a[:, :, :, None] + radius_b[:, :, None])  # (P, H, 2, 2)
-    gap = np.where(valid[..., None, None], gap, np.inf)
-    direction = np.zeros((*gap.shape, 3))
-    close = np.nonzero(gap < clear[:, None, None, None])
-    if len(close[0]):
-        r, t, p, q = close
-        off = closest_offset(caps_a[r, t, p], caps_a[r, t, p + 1], caps_b[r, t, q],
-                             caps_b[r, t, q + 1])
-        dist = np.linalg.norm(off, axis=-1)
-        gap[close] = dist - pads_a[r, t, p] - pads_b[r, t, q]
+class _Capsules:
+    """The two capsules of each of n fish over H frames: ends ``caps`` (n, H, 3, 3) and pads
+    (n, H, 2) m, with their bounding spheres (centres (n, H, 2, 3), radii (n, H, 2)), found
+    once a frame for every pair the fish is in."""
+
+    def __init__(self, caps: np.ndarray, pads: np.ndarray, centre=None, radius=None):
+        self.caps, self.pads = caps, pads
+        if centre is None:
+            centre, radius = bounding_spheres(caps, pads)
+        self.centre, self.radius = centre, radius
+
+    def first_frame(self, shift: np.ndarray) -> _Capsules:
+        """The capsules of the first frame only, every fish moved by ``shift`` (n, 3) m."""
+        move = shift[:, None, None, :]
+        return _Capsules(self.caps[:, :1] + move, self.pads[:, :1],
+                         self.centre[:, :1] + move, self.radius[:, :1])
+
+    def gaps(self, a: np.ndarray, b: np.ndarray, clear: np.ndarray, valid: np.ndarray):
+        """Least gap (P, H) m between the capsules of fish ``a`` (P,) and of fish ``b`` (P,),
+        and the unit direction (P, H, 3) that parts them fastest (from b towards a). Exact
+        where the gap is below ``clear`` (P,) m on frames ``valid`` (P, H), with its
+        direction; elsewhere a lower bound (the capsules' bounding spheres' gap, which never
+        pushes) with none, and +inf on frames not valid."""
+        off = self.centre[a][:, :, :, None] - self.centre[b][:, :, None]  # (P, H, 2, 2, 3)
+        radii = self.radius[a][:, :, :, None] + self.radius[b][:, :, None]
+        # The bounding spheres' gap bounds the capsules' from below: only pairs of capsules
+        # whose spheres come within the clearance can push.
+        gap = np.sqrt(np.einsum("...i,...i->...", off, off)) - radii
+        gap[~valid] = np.inf
+        close = gap < clear[:, None, None, None]
+        direction = np.zeros((*close.shape[:2], 3))
+        r, t, p, q = np.nonzero(close)
+        if not len(r):
+            return gap.min(axis=(2, 3)), direction
+        fa, fb = a[r], b[r]
+        caps = self.caps
+        off = closest_offset(caps[fa, t, p], caps[fa, t, p + 1], caps[fb, t, q],
+                             caps[fb, t, q + 1])
+        dist = np.sqrt(np.einsum("...i,...i->...", off, off))
+        gap[r, t, p, q] = dist - self.pads[fa, t, p] - self.pads[fb, t, q]
         # Axes that touch give no direction: part the capsules' middles instead.
-        off = np.where((dist > 1e-9)[:, None], off, centre_a[r, t, p] - centre_b[r, t, q])
-        direction[close] = off / np.maximum(np.linalg.norm(off, axis=-1), 1e-300)[:, None]
-    flat = gap.reshape(*gap.shape[:2], 4)
-    best = flat.argmin(axis=-1)
-    least = np.take_along_axis(flat, best[..., None], axis=-1)[..., 0]
-    unit = np.take_along_axis(direction.reshape(*gap.shape[:2], 4, 3), best[..., None, None],
-                              axis=2)[..., 0, :]
-    return least, unit
+        off = np.where((dist > 1e-9)[:, None], off,
+                       self.centre[fa, t, p] - self.centre[fb, t, q])
+        unit = off / np.maximum(np.sqrt(np.einsum("...i,...i->...", off, off)), 1e-300)[:, None]
+        flat = gap.reshape(*close.shape[:2], 4)
+        best = flat.argmin(axis=-1)
+        least = np.take_along_axis(flat, best[..., None], axis=-1)[..., 0]
+        # The direction of the closest capsule pair of each (pair, frame) that has one.
+        chosen = (p * 2 + q) == best[r, t]
+        direction[r[chosen], t[chosen]] = unit[chosen]
+        return least, direction
 
 
 def remaining_boxes(db: SegmentDatabase) -> tuple[np.ndarray, np.ndarray]:
