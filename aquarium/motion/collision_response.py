@@ -18,6 +18,10 @@ not a teleport. Shown poses move by at most that much more a frame than the libr
 steps (continuity). A pair's push is shared inversely to mass (body length cubed, fish of one
 shape): the bigger fish gives way less.
 
+Last, bodies that still overlap (their centrelines, not the capsules, which hold each body
+with room to spare) are parted by up to ``EXACT_STEPS`` more of the library's largest steps: a
+tail swept into a neighbour as a segment starts closes faster than the capsule pushes part.
+
 Which pairs are tested: with up to ``ALL_PAIRS_MAX`` fish, every pair whose G are close enough
 to meet within the horizon; beyond, ``CROWD_SLICE`` fish in turn on one frame in
 ``CROWD_EVERY``, each against its neighbours on the avoidance's spatial grid (in crowds of
@@ -110,8 +114,7 @@ class CollisionResponse:
         touching = gap[push, 0] < clear[push]
         a, b, clear = a[push], b[push], clear[push]
         part = speed[push, None] * direction[rows[push], worst[push]]  # (P, 3), moves a off b
-        mass = body_length[fish] ** 3
-        share_a = (mass[b] / (mass[a] + mass[b]))[:, None]
+        share_a = _share(body_length[fish], a, b)
         shift = np.zeros((len(fish), 3))
         np.add.at(shift, a, part * share_a)
         np.add.at(shift, b, part * (share_a - 1))
@@ -169,8 +172,7 @@ class CollisionResponse:
         millimetres apart from touching, which one more library step (EXACT_STEPS) parts."""
         lengths = body_length[fish]
         need = (HALF_WIDTH_BL + EXACT_CLEARANCE_BL / 2) * (lengths[a] + lengths[b])
-        mass = lengths ** 3
-        share_a = (mass[b] / (mass[a] + mass[b]))[:, None]
+        share_a = _share(lengths, a, b)
         # A capsule holds its piece of the body's tube (half-width plus the bend's stray), so
         # the centrelines are at least the capsules' gap plus both half-widths apart.
         room = need - HALF_WIDTH_BL * (lengths[a] + lengths[b])
@@ -253,6 +255,13 @@ class CollisionResponse:
         j = near.reshape(-1)
         keep = j >= 0
         return i[keep], j[keep]
+
+
+def _share(lengths: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(P, 1) the share of each pair's push that fish ``a`` (P,) takes, fish of ``lengths``
+    (n,) m: inversely to mass (length cubed, fish of one shape), b takes the rest."""
+    mass = lengths ** 3
+    return (mass[b] / (mass[a] + mass[b]))[:, None]
 
 
 def _limited(shift: np.ndarray, limit: np.ndarray) -> np.ndarray:
