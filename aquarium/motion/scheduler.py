@@ -44,6 +44,7 @@ from aquarium.motion.scheduler_database import (
     build_database,
     move_flip,
     move_segment,
+    place_move_points,
 )
 from aquarium.motion.scheduler_recovery import (
     build_paths,
@@ -842,11 +843,8 @@ class Scheduler:
         rows = np.repeat(fish, width)
         move = np.where(options >= 0, options, 0).reshape(-1)
         seg = move_segment(move)
-        local = db.footprint[seg] * np.stack(
-            [np.ones(len(move)), move_flip(move), np.ones(len(move))], axis=-1
-        )[:, None, :]
-        placed = rotate_y(local, self.cos[rows, None], self.sin[rows, None])
-        g = self.origin[rows, None, :] + self.scale[rows, None, None] * placed  # (n W, S, 3)
+        g = place_move_points(db.footprint[seg], move, self.origin[rows], self.cos[rows],
+                              self.sin[rows], self.scale[rows])  # (n W, S, 3)
         clearance = np.minimum(
             (g - self.lower[rows, None, :]).min(axis=(1, 2)),
             (self.upper[rows, None, :] - g).min(axis=(1, 2)),

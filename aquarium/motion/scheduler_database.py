@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aquarium.motion.graph import SegmentGraph, move_states
-from aquarium.pose import GY, POSITION, RY, RZ
+from aquarium.pose import GY, POSITION, RY, RZ, rotate_y
 
 # Every this many frames one G position goes into a segment's footprint (and always the last).
 FOOTPRINT_STRIDE = 3
@@ -125,6 +125,17 @@ class SegmentDatabase:
         end = self.end_position[move_segment(move)]
         end[..., 1] *= move_flip(move)
         return end
+
+
+def place_move_points(points: np.ndarray, move: np.ndarray, start: np.ndarray,
+                      cos: np.ndarray, sin: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """(n, S, 3) m world points of moves ``move`` (n,): their segments' local ``points``
+    (n, S, 3) (library units; y negated for mirrored moves) turned by the heading (cos, sin
+    (n,)), scaled by ``scale`` (n,) and placed at G ``start`` (n, 3)."""
+    local = points * np.stack([np.ones(len(move)), move_flip(move), np.ones(len(move))],
+                              axis=-1)[:, None, :]
+    return start[:, None, :] + scale[:, None, None] * rotate_y(local, cos[:, None],
+                                                               sin[:, None])
 
 
 def _footprint(positions: np.ndarray, stride: int) -> tuple[np.ndarray, float]:

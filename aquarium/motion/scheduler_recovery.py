@@ -46,7 +46,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aquarium.motion.scheduler_database import SegmentDatabase, move_flip, move_segment
+from aquarium.motion.scheduler_database import (
+    SegmentDatabase,
+    move_flip,
+    move_segment,
+    place_move_points,
+)
 from aquarium.pose import rotate_y, wrap_angle
 
 # A lap must turn by at least this much: a smaller turn circles too wide to help.
@@ -686,10 +691,8 @@ def fits_exactly(
     two conditions tested exactly, where its per-sector table is conservative: a fish a few mm
     off the floor may find every move refused by the table, pads and all, though some fit)."""
     segment = move_segment(move)
-    local = db.track[segment] * np.stack(
-        [np.ones(len(move)), move_flip(move), np.ones(len(move))], axis=-1)[:, None, :]
-    cos, sin = np.cos(heading)[:, None], np.sin(heading)[:, None]
-    g = start[:, None, :] + scale[:, None, None] * rotate_y(local, cos, sin)
+    g = place_move_points(db.track[segment], move, start, np.cos(heading), np.sin(heading),
+                          scale)
     safe = np.all((g >= lower[:, None, :]) & (g <= upper[:, None, :]), axis=(1, 2))
     end = g[np.arange(len(move)), db.length[segment] - 1]
     end_heading = heading + db.end_heading[segment]
