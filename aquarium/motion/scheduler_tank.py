@@ -38,7 +38,7 @@ segment followed by some path fits the room mirrored in y about G.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -56,6 +56,17 @@ if TYPE_CHECKING:  # the recovery module builds on this one
 # 2 degree sectors: the box of a point 0.8 m away (a fast fish's whole recovery path) grows by
 # only 2 * 0.8 * sin(0.5 deg) = 1.4 cm, so the conservative test refuses few moves that fit.
 N_SECTORS = 180
+# The table holds whole multiples of this (library metres) in int16: half the bytes of float32
+# for a lookup to read (random lookups into a captured library's table are bound by memory),
+# and +-3.2767 m of range, several times the largest box a library's fish need in a tank.
+QUANTUM_M = 1e-4
+# int16 codes: a path slot the bin does not fill (never fits), and the largest need a box can
+# meet (needs are clipped to LARGEST + 1, which none meets).
+EMPTY = -(2**15)
+LARGEST = 2**15 - 2
+# Slack on the quantised values' float rounding (quanta): the table is rounded down and the
+# needs up by at least this much more than float64 division can err.
+ROUNDING_QUANTA = 1e-6
 
 
 def heading_sector(heading: np.ndarray, n_sectors: int = N_SECTORS) -> np.ndarray:
@@ -109,18 +120,27 @@ class SectorBounds:
 
     Attributes
     ----------
-    table : (C * J, 6, P) float32; row ``c * J + j`` holds segment c in sector j, its rows 0-2
-        the boxes' lower corners (x, y, z) and rows 3-5 their upper corners negated, so that a
-        box fits when ``scale * table >= room`` in all six (see :func:`move_allowed`). Laid out
-        so that one lookup reads one contiguous block (6 P floats): a captured library's table
-        is megabytes, and random lookups into it are bound by memory, not arithmetic. Values
-        are rounded outwards from float64 (so still conservative); a path slot the bin does
-        not fill holds -inf, which never fits.
+    table : (C * J, 6, P) int16; row ``c * J + j`` holds segment c in sector j, its rows 0-2
+        the boxes' lower corners (x, y, z) and rows 3-5 their upper corners negated, in
+        ``QUANTUM_M``, so that a box fits when ``scale * QUANTUM_M * table >= room`` in all six
+        (see :func:`move_allowed`). Laid out so that one lookup reads one contiguous block
+        (6 P values): a captured library's table is megabytes, and random lookups into it are
+        bound by memory, not arithmetic. Values are rounded down (outwards: still
+        conservative), and a box too large for the range is stored as a path slot the bin does
+        not fill: ``EMPTY``, which never fits.
     n_sectors : J.
     """
 
     table: np.ndarray
     n_sectors: int
+    # The table's rows as single (6 P)-value items: numpy gathers such items in one pass, where
+    # a take along the first axis of the 3-D table copies each row in a loop of its own.
+    items: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        row = np.dtype((np.void, self.table[0].nbytes))
+        flat = np.ascontiguousarray(self.table).reshape(len(self.table), -1)
+        self.items = flat.view(row).reshape(-1)
 
 
 def _sector_boxes(points: np.ndarray, pad: np.ndarray, n_sectors: int):
@@ -156,7 +176,7 @@ def sector_bounds(
     db = database
     n_paths = paths.n_paths
     # (C, J, P, 6) while building: lower corner, then the negated upper corner.
-    boxes = np.full((db.n_segments, n_sectors, n_paths, 6), -np.inf, dtype=np.float32)
+    boxes = np.full((db.n_segments, n_sectors, n_paths, 6), EMPTY, dtype=np.int16)
     for first in range(0, db.n_segments, chunk):
         c = np.arange(first, min(first + chunk, db.n_segments))
         b = db.end_state[c]  # captured end state; a mirrored move's paths are the mirrors
@@ -173,15 +193,15 @@ def sector_bounds(
         hi = np.maximum(hi, own_hi[:, None])
         corners = np.concatenate([lo, -hi], axis=-1).transpose(0, 2, 1, 3)  # (n, J, P, 6)
         valid = paths.first[b] >= 0  # (n, P): a path slot the bin fills
-        boxes[c] = np.where(valid[:, None, :, None], _round_down(corners), np.float32(-np.inf))
+        boxes[c] = np.where(valid[:, None, :, None], _quantise_down(corners), EMPTY)
     table = boxes.reshape(-1, n_paths, 6).transpose(0, 2, 1)
     return SectorBounds(np.ascontiguousarray(table), n_sectors)
 
 
-def _round_down(values: np.ndarray) -> np.ndarray:
-    """float32 values <= the float64 ``values`` (rounding to nearest may go up)."""
-    low = values.astype(np.float32)
-    return np.where(low > values, np.nextafter(low, np.float32(-np.inf)), low)
+def _quantise_down(values: np.ndarray) -> np.ndarray:
+    """int16 codes q with ``q * QUANTUM_M <= values`` (m, float64); below the range, EMPTY."""
+    q = np.floor(values / QUANTUM_M - ROUNDING_QUANTA)
+    return np.where(q > EMPTY, np.minimum(q, LARGEST), EMPTY).astype(np.int16)
 
 
 def box_room(lower: np.ndarray, upper: np.ndarray, start: np.ndarray) -> np.ndarray:
@@ -191,10 +211,11 @@ def box_room(lower: np.ndarray, upper: np.ndarray, start: np.ndarray) -> np.ndar
     return np.concatenate([lower - start, start - upper], axis=1).T
 
 
-def _round_up(values: np.ndarray) -> np.ndarray:
-    """float32 values >= the float64 ``values``."""
-    high = values.astype(np.float32)
-    return np.where(high < values, np.nextafter(high, np.float32(np.inf)), high)
+def _quantise_up(values: np.ndarray) -> np.ndarray:
+    """int16 codes q with ``q * QUANTUM_M >= values`` (m, float64), clipped into
+    [EMPTY + 1, LARGEST + 1] (the clip only raises a need, or makes it one no box meets)."""
+    q = np.ceil(values * (1 / QUANTUM_M) + ROUNDING_QUANTA)
+    return np.clip(q, EMPTY + 1, LARGEST + 1).astype(np.int16)
 
 
 def move_allowed(
@@ -214,32 +235,34 @@ def move_allowed(
     move : (n,) or (n, W) int64 moves: one or W candidates per state.
 
     Returns bool, shaped like ``move``: some recovery path's box (segment included) fits.
-    ``scale * box >= room`` is tested as ``box >= room / scale`` with the right side rounded up
-    to float32 (still conservative, and no product per candidate). Candidates of one state share
+    ``scale * QUANTUM_M * box >= room`` is tested as ``box >= room / scale`` with the right side
+    quantised up (still conservative, and no product per candidate). Candidates of one state share
     its room and sector by broadcasting; a mirrored candidate tests the captured segment's boxes
     against the room mirrored in y (rows 1 and 4 swapped, see the module docstring).
     """
     n = len(sector)
     trailing = (1,) * (move.ndim - 1)
     column = move_segment(move) * bounds.n_sectors + sector.reshape(n, *trailing)
-    boxes = np.take(bounds.table, column, axis=0)  # (n, ..., 6, P)
-    need = _round_up(room / scale).T.reshape(n, *trailing, 6)
-    # The six rows one by one (numpy reduces a short inner axis slowly); x and z first.
-    fits = boxes[..., 0, :] >= need[..., 0, None]
-    for row in (2, 3, 5):
-        fits &= boxes[..., row, :] >= need[..., row, None]
-    mirrored = move_mirrored(move)
-    low = np.where(mirrored, need[..., 4], need[..., 1])[..., None]
-    high = np.where(mirrored, need[..., 1], need[..., 4])[..., None]
-    fits &= boxes[..., 1, :] >= low
-    fits &= boxes[..., 4, :] >= high
-    word = _WORDS.get(fits.shape[-1])
-    if word is not None:
-        # P booleans are one P-byte word: "any path fits" without a slow short-axis reduce.
-        return np.ascontiguousarray(fits).view(word)[..., 0] != 0
-    return fits.any(axis=-1)
+    n_paths = bounds.table.shape[-1]
+    boxes = np.take(bounds.items, column).view(bounds.table.dtype).reshape(
+        *column.shape, 6, n_paths)  # (n, ..., 6, P)
+    need = _quantise_up(room / scale).T.reshape(n, *trailing, 6)
+    need = np.where(move_mirrored(move)[..., None], need[..., _MIRRORED_ROWS], need)
+    fits = boxes >= need[..., None]  # (n, ..., 6, P)
+    word = _WORDS.get(n_paths)
+    if word is None:
+        return fits.all(axis=-2).any(axis=-1)
+    # A row's P booleans are one P-byte word: the six rows' words ANDed say which paths fit
+    # on every face, and "any path fits" is a non-zero word (numpy reduces short axes slowly).
+    words = fits.view(word)[..., 0]  # (n, ..., 6)
+    every = words[..., 0] & words[..., 1]
+    for row in range(2, 6):
+        every &= words[..., row]
+    return every != 0
 
 
+# The room's rows as a mirrored candidate meets them: y's lower and upper faces swapped.
+_MIRRORED_ROWS = np.array([0, 4, 2, 3, 1, 5])
 _WORDS = {1: np.uint8, 2: np.uint16, 4: np.uint32, 8: np.uint64}
 
 
