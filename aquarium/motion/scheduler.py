@@ -112,6 +112,8 @@ CONTACT_WALL_KEEP_BL = 0.1
 # Pushed fish a frame whose segment end's room is found (see _apply_pushes): a few dozen fish
 # push at once in tanks of up to a hundred, hundreds in crowds of thousands.
 SLACK_BUDGET = 32
+# One pose row (9 float64) as a single item, for gathering rows (see _make_buffers).
+_POSE_ROW = np.dtype((np.void, 9 * 8))
 # Per-fish arrays (K, ...) that adding and removing fish resize (see add_fish, remove_fish).
 PER_FISH = (
     "body_length", "scale", "lower", "upper", "segment", "flip", "_y_scale", "frame", "origin",
@@ -262,6 +264,10 @@ class Scheduler:
         self._pose_buffers = (np.zeros((k, 9)), np.zeros((k, 9)))
         self._poses = self._pose_buffers[self.frame_index % 2]
         self._scratch = np.empty((3, k))
+        # The same buffers and the packed poses seen as one 72-byte item per row: numpy gathers
+        # whole items in one pass, where a 2-D take copies each row in a loop of its own.
+        self._pose_rows = tuple(b.view(_POSE_ROW).reshape(k) for b in self._pose_buffers)
+        self._library_rows = np.ascontiguousarray(self.database.poses).view(_POSE_ROW).reshape(-1)
 
     def _uniform(self, fish: np.ndarray, n: int) -> np.ndarray:
         """(len(fish), n) uniform draws in [0, 1) from each fish's own stream."""
@@ -450,10 +456,11 @@ class Scheduler:
         """Place every fish's current local pose: ``G = origin + scale R_y(heading) F p`` with
         F = diag(1, flip, 1), ``ry = heading + ry_local``, ``rz = flip rz_local``; the bends are
         taken as they are."""
-        poses = self._pose_buffers[self.frame_index % 2]
+        which = self.frame_index % 2
+        poses = self._pose_buffers[which]
         # One gather of whole rows into the output buffer, then the placement in place with
         # (K,) scratch rows: no (K, 9) temporaries, and each placed column is written once.
-        np.take(self.database.poses, self._row, axis=0, out=poses)
+        np.take(self._library_rows, self._row, out=self._pose_rows[which])
         x, y, z, ry = poses[:, GX], poses[:, GY], poses[:, GZ], poses[:, RY]
         a, b, c = self._scratch
         # pose.rotate_y in place (this runs for every fish every frame): x' = cos x + sin z
@@ -766,51 +773,38 @@ class Scheduler:
         """A uniform random allowed move (n,) of either kind, for fish whose preferred picks
         all failed (near the glass, where few moves are allowed).
 
-        A bin with at most ``SEARCH_MOVES`` moves is searched whole. In a larger one (captured
-        libraries have hundreds of segments per bin, too many to test for every such fish)
-        ``SEARCH_MOVES`` uniform draws with replacement are tested and the first allowed one is
-        taken, which is again uniform over the allowed moves. A fish with nothing found takes
-        a recovery move (:meth:`_fallback`), which the rule guarantees.
+        A bin with at most ``SEARCH_MOVES`` moves is searched whole, in random order. In a
+        larger one (captured libraries have hundreds of segments per bin, too many to test for
+        every such fish) ``SEARCH_MOVES`` uniform draws with replacement are tested and the
+        first allowed one is taken, which is again uniform over the allowed moves. Both kinds
+        of fish are tested together. A fish with nothing found takes a recovery move
+        (:meth:`_fallback`), which the rule guarantees.
         """
         db = self.database
         n_moves = db.state_start[state + 1] - db.state_start[state]
-        chosen = np.empty(len(fish), dtype=np.int64)
         small = n_moves <= SEARCH_MOVES
-        if small.any():
-            # Small bins' moves all lie in the first SEARCH_MOVES columns of the table.
-            options = self.successors[state[small], :SEARCH_MOVES]
-            ok = self._candidates_allowed(fish[small], np.where(options >= 0, options, 0))
-            chosen[small] = self.pick_allowed(fish[small], state[small], options,
-                                              ok & (options >= 0))
+        # Small bins' moves all lie in the first SEARCH_MOVES columns of the table.
+        options = self.successors[state, :SEARCH_MOVES].copy()
+        # Each option's rank: a random key in a small bin, the draw's order in a large one.
+        width = options.shape[1]  # SEARCH_MOVES, or fewer where no bin has as many moves
+        keys = np.broadcast_to(np.arange(width, 0, -1, dtype=np.float64), options.shape).copy()
         big = np.flatnonzero(~small)
         if len(big):
-            f, b = fish[big], state[big]
-            draw = (self._uniform(f, SEARCH_MOVES) * n_moves[big, None]).astype(np.int64)
-            moves = self.successors[b[:, None], draw]
-            ok = self._candidates_allowed(f, moves)
-            pick = moves[np.arange(len(big)), ok.argmax(axis=1)]
-            if self.avoidance is not None and ok.any():
-                has = np.flatnonzero(ok.any(axis=1))
-                pick[has] = self._clearest(f[has], np.where(ok[has], moves[has], -1))
-            none = np.flatnonzero(~ok.any(axis=1))
-            if len(none):
-                pick[none] = self._fallback(f[none], b[none], moves[none])
-            chosen[big] = pick
-        return chosen
-
-    def pick_allowed(
-        self, fish: np.ndarray, state: np.ndarray, options: np.ndarray, ok: np.ndarray
-    ) -> np.ndarray:
-        """A uniform random allowed option per row; rows with none fall back (see below)."""
-        keys = np.where(ok, self._uniform(fish, ok.shape[1]), -1.0)
-        chosen = options[np.arange(len(options)), keys.argmax(axis=1)]
-        has = np.flatnonzero(ok.any(axis=1))
+            draw = (self._uniform(fish[big], SEARCH_MOVES) * n_moves[big, None]).astype(np.int64)
+            options[big] = self.successors[state[big, None], draw]
+        ok = self._candidates_allowed(fish, np.maximum(options, 0)) & (options >= 0)
+        few = np.flatnonzero(small)
+        if len(few):
+            keys[few] = self._uniform(fish[few], width)
+        keys = np.where(ok, keys, -1.0)
+        order = np.argsort(-keys, axis=1, kind="stable")
+        ranked = np.take_along_axis(np.where(ok, options, -1), order, axis=1)
+        chosen = ranked[:, 0].copy()
+        has = np.flatnonzero(ranked[:, 0] >= 0)
         if self.avoidance is not None and len(has):
-            # The allowed options in random order: the first clear one is uniform over them.
-            order = np.argsort(-keys[has], axis=1, kind="stable")
-            ranked = np.take_along_axis(np.where(ok[has], options[has], -1), order, axis=1)
-            chosen[has] = self._clearest(fish[has], ranked)
-        stuck = np.flatnonzero(~ok.any(axis=1))
+            # The allowed options in that order: the first clear one is again uniform over them.
+            chosen[has] = self._clearest(fish[has], ranked[has])
+        stuck = np.flatnonzero(ranked[:, 0] < 0)
         if len(stuck):
             chosen[stuck] = self._fallback(fish[stuck], state[stuck], options[stuck])
         return chosen
