@@ -140,3 +140,36 @@ def test_fish_start_clear_of_each_other():
     for seed in range(8):
         s = Scheduler(default_graph(), 30, seed=seed, body_length=0.2)
         assert len(overlapping_pairs(s.poses, s.body_length)) == 0, seed
+
+
+def test_a_blocked_chooser_in_a_crowd_takes_its_clear_candidate():
+    # Beyond ALL_PAIRS_MAX fish, choosers are tested on a budget and a blocked one searches no
+    # further moves, but of the candidates it has it takes the first that keeps clear with room
+    # (before, a crowd's test was computed and its answer dropped).
+    from aquarium.motion.avoidance import ALL_PAIRS_MAX
+    from aquarium.motion.scheduler import COMFORT_BL, CROWD_EVERY
+
+    k = ALL_PAIRS_MAX + 20
+    s = Scheduler(default_graph(), k, seed=4, body_length=0.2, response=False)
+    moves = np.arange(2 * s.database.n_segments)
+    checked = 0
+    for _ in range(120):
+        s.advance()
+        if s.frame_index % CROWD_EVERY:
+            continue
+        for f in np.flatnonzero(s.frame == 1)[:3]:
+            fish = np.array([f])
+            where = s.placements()
+            near = s.avoidance.neighbours(fish, where, s.poses[:, :3], s.frame_index,
+                                          s.database.max_step)
+            comfort = COMFORT_BL * s.body_length[fish]
+            gap = s.avoidance.clearance(s.origin[fish], s.cos[fish], s.sin[fish],
+                                        s.scale[fish], moves[None], near, where, comfort)[0]
+            if not (np.any(gap < comfort) and np.any(gap >= comfort)):
+                continue
+            blocked, clear = moves[gap < comfort][0], moves[gap >= comfort][0]
+            s._crowd_tested = -1
+            chosen = s._clearest(fish, np.array([[blocked, clear]]))
+            assert chosen[0] == clear
+            checked += 1
+    assert checked >= 3

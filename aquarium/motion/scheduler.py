@@ -94,9 +94,9 @@ BLOCKED_OPTIONS = 24
 # a move that only just clears leaves the next fish to choose no room.
 COMFORT_BL = 0.1
 # At most this many choosers a frame are tested for clearance, and this many of them, blocked,
-# test more moves (only in tanks of at most ALL_PAIRS_MAX fish): in crowds of thousands,
-# denser than bodies can keep apart, avoidance thins out rather than cost more than the rest
-# of the frame.
+# take the clearest of their candidates (and, only in tanks of at most ALL_PAIRS_MAX fish,
+# test more moves): in crowds of thousands, denser than bodies can keep apart, avoidance thins
+# out rather than cost more than the rest of the frame.
 CHOOSER_BUDGET = 16
 BLOCKED_BUDGET = 8
 # ... and in tanks of more than ALL_PAIRS_MAX fish, choosers are tested on one frame in this
@@ -651,7 +651,8 @@ class Scheduler:
         """Per fish (n,) the first of its candidates (n, W) (-1 padding, at least one real)
         that keeps clear of the other fish's plans; for a fish whose candidates are all
         blocked, the first clear one among up to ``BLOCKED_OPTIONS`` more random moves of its
-        joint ``state`` (n,) that the tank rule allows, else the one with the most clearance.
+        joint ``state`` (n,) that the tank rule allows (not in crowds of more than
+        ``ALL_PAIRS_MAX`` fish), else the one with the most clearance.
 
         The first candidate alone is tested first: it is usually clear, and testing one
         instead of W is what keeps avoidance cheap."""
@@ -681,11 +682,11 @@ class Scheduler:
         comfort = COMFORT_BL * self.body_length[fish]
         gap = avoid.clearance(*args, chosen[:, None], near, where, comfort)[:, 0]
         blocked = np.flatnonzero(gap < comfort)[:BLOCKED_BUDGET]
-        if not len(blocked) or crowd:
+        if not len(blocked):
             return chosen
         b = fish[blocked]
         options = candidates[blocked]
-        if state is not None:
+        if state is not None and not crowd:
             db = self.database
             s = state[blocked]
             count = (db.state_start[s + 1] - db.state_start[s])[:, None]
