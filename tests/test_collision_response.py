@@ -105,3 +105,39 @@ def test_a_pair_is_parted_along_its_gap_and_the_bigger_fish_gives_way_less():
     # In contact, at most the largest push a frame; away from contact, the nudge limit.
     assert np.all(np.linalg.norm(shift, axis=1) <= response.largest_push(s.scale) + 1e-12)
     assert PUSH_BL_PER_S * lengths.min() / s.database.fps < response.largest_push(s.scale).min()
+
+
+def test_a_fish_held_at_the_glass_leaves_its_neighbour_to_give_way_alone():
+    # Two fish of one length side by side, bodies overlapping by 2.5 of the library's largest
+    # steps (beyond the contact and exact passes' two steps for one fish alone); the bounds
+    # hold fish 1 where it is (as the glass does). Fish 0 alone parts them, by at most the
+    # largest push.
+    s = Scheduler(default_graph(), 2, seed=1, body_length=LENGTH, avoidance=False)
+    response = s.response
+    s.heading[:] = 0.0
+    s.cos[:], s.sin[:] = 1.0, 0.0
+    c = int(np.argmin(np.abs(s.database.poses[s.database.offset, RY])))
+    s._enter(np.arange(2), np.array([2 * c, 2 * c]), first_frame=0)
+    s._end_row[:] = s._row + 1  # one known frame: the one shown
+    s.origin[1] = s.origin[0]
+    s._update_pose()
+    step = float(s.database.max_step * s.scale[0])
+    touch = 2 * HALF_WIDTH_BL * LENGTH
+    # The same pose side by side: the centrelines' distance is the offset along z.
+    s.origin[1, 2] += touch - 2.5 * step
+    s._update_pose()
+    joints = joint_positions(s.poses, s.body_length)
+    assert centreline_distance(joints[:1], joints[1:])[0] < touch - 2 * step
+
+    def hold_fish_1(fish, contact):
+        least, most = np.full((len(fish), 3), -1.0), np.full((len(fish), 3), 1.0)
+        least[fish == 1] = most[fish == 1] = 0.0
+        return least, most
+
+    fish, shift = response.pushes(s.placements(), s.poses[:, :3], s.body_length, 0,
+                                  hold_fish_1, s._centrelines)
+    assert fish.tolist() == [0]
+    assert np.linalg.norm(shift[0]) <= response.largest_push(s.scale[:1])[0] + 1e-12
+    moved = joints.copy()
+    moved[0] += shift[0]
+    assert centreline_distance(moved[:1], moved[1:])[0] >= touch

@@ -60,6 +60,12 @@ CONTACT_STEPS = 1.0
 # ... and bodies (centrelines) still overlapping after that at most this many more.
 EXACT_STEPS = 1.0
 EXACT_SWEEPS = 3
+# ... and bodies still overlapping after those sweeps, this many more steps over as many more
+# sweeps: by the glass a fish whose neighbour is held there must give way alone (at 30 fish of
+# 0.2 m the overlaps left began so: a fish beside another under the surface turning its tail
+# into it, the other unable to rise).
+LAST_STEPS = 1.0
+LAST_SWEEPS = 4
 # Gap kept between the bodies themselves in that last pass (body lengths): above rounding,
 # far below what shows.
 EXACT_CLEARANCE_BL = 0.01
@@ -150,20 +156,22 @@ class CollisionResponse:
             if least is not None:
                 shift = np.clip(shift, least, most)
         if centrelines is not None and len(positions) <= ALL_PAIRS_MAX:
+            step = self.max_step * where.scale[fish]
             shift = self._part_bodies(shift, bodies, *near, fish, centrelines, body_length,
-                                      limit + self.max_step * EXACT_STEPS * where.scale[fish],
+                                      limit + step * EXACT_STEPS, step * LAST_STEPS,
                                       least, most)
         moved = np.flatnonzero(np.any(shift != 0, axis=1))
         return fish[moved], shift[moved]
 
     def _part_bodies(self, shift, bodies, a, b, gap, fish, centrelines, body_length, limit,
-                     least, most):
+                     last, least, most):
         """``shift`` (n, 3) m of ``fish`` (n,) with those of the pairs ``a``, ``b`` (P,)
         (indices into fish) whose bodies, as shown after it, still overlap parted by their
-        centrelines' deficit, each fish's shift held to ``limit`` (n,) m and to ``least``,
-        ``most``. Only pairs whose shifted capsules (``bodies``, frame 0) meet can overlap,
-        and only pairs whose capsules' ``gap`` (P,) m (a lower bound) before the shift is
-        within the two fish's shifts can meet.
+        centrelines' deficit, each fish's shift held to ``limit`` (n,) m over EXACT_SWEEPS
+        sweeps, then to ``limit + last`` (n,) m over LAST_SWEEPS more for the pairs whose
+        bodies still overlap, and always to ``least``, ``most``. Only pairs whose shifted
+        capsules (``bodies``, frame 0) meet can overlap, and only pairs whose capsules' ``gap``
+        (P,) m (a lower bound) before the shift is within the two fish's shifts can meet.
 
         The capsules hold each body with room to spare (pads for the bend), so pushes that
         part capsules at up to CONTACT_STEPS a frame can fall short only where the capsules
@@ -175,9 +183,16 @@ class CollisionResponse:
         share_a = _share(lengths, a, b)
         # A capsule holds its piece of the body's tube (half-width plus the bend's stray), so
         # the centrelines are at least the capsules' gap plus both half-widths apart.
-        room = need - HALF_WIDTH_BL * (lengths[a] + lengths[b])
+        touch = HALF_WIDTH_BL * (lengths[a] + lengths[b])
+        room = need - touch
         joints = None
-        for _ in range(EXACT_SWEEPS):
+        overlapping = np.arange(len(a))
+        for sweep in range(EXACT_SWEEPS + LAST_SWEEPS):
+            cap = limit if sweep < EXACT_SWEEPS else limit + last
+            if sweep == EXACT_SWEEPS and not len(overlapping):
+                # The last sweeps run only where bodies still overlap (not merely come within
+                # the clearance), which the first sweeps leave in few frames of a crowd.
+                break
             size = np.sqrt(np.einsum("ni,ni->n", shift, shift))
             maybe = np.flatnonzero(gap < room + size[a] + size[b])
             now, _ = bodies.first_frame(shift).gaps(a[maybe], b[maybe], room[maybe],
@@ -194,6 +209,7 @@ class CollisionResponse:
             dist = np.sqrt(np.einsum("pi,pi->p", off, off))
             deficit = need[meet] - dist
             still = deficit > 0
+            overlapping = meet[dist < touch[meet]]
             if not still.any():
                 break
             # Axes that touch give no direction: part the fish's snouts instead.
@@ -202,7 +218,7 @@ class CollisionResponse:
             part = deficit[still, None] * unit[still]
             np.add.at(shift, pa[still], part * share_a[meet][still])
             np.add.at(shift, pb[still], part * (share_a[meet][still] - 1))
-            shift = _limited(shift, limit)
+            shift = _limited(shift, cap)
             if least is not None:
                 shift = np.clip(shift, least, most)
         return shift
@@ -211,7 +227,7 @@ class CollisionResponse:
         """(n,) m: the most a fish of ``scale`` (n,) (body length over the library's) is pushed
         in a frame, in contact; the anticipating nudge is smaller. A shown pose moves at most
         this much more a frame than the library's own steps."""
-        return (CONTACT_STEPS + EXACT_STEPS) * self.max_step * np.asarray(scale)
+        return (CONTACT_STEPS + EXACT_STEPS + LAST_STEPS) * self.max_step * np.asarray(scale)
 
     def _plans(self, where: Placements, fish: np.ndarray):
         """Capsule ends (n, H, 3, 3), pads (n, H, 2) m and validity (n, H) of the planned frames
