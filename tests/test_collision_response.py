@@ -72,18 +72,25 @@ def test_pushed_poses_are_continuous_and_headings_untouched():
     assert np.abs(wrap_angle(np.diff(frames[..., RY], axis=0))).max() <= turn + 1e-9
 
 
-def test_a_pair_is_parted_along_its_gap_and_the_bigger_fish_gives_way_less():
-    # Two fish side by side, heading +x, closer than the clearance allows (one known frame,
-    # the one shown); the smaller one is half as long.
-    lengths = np.array([0.2, 0.1])
+def _side_by_side(lengths) -> Scheduler:
+    """Two fish in one pose at one place, heading +x, the segment that turns least, one known
+    frame (the one shown); the caller moves fish 1 aside."""
     s = Scheduler(default_graph(), 2, seed=1, body_length=lengths, avoidance=False)
-    response = s.response
     s.heading[:] = 0.0
     s.cos[:], s.sin[:] = 1.0, 0.0
     c = int(np.argmin(np.abs(s.database.poses[s.database.offset, RY])))
     s._enter(np.arange(2), np.array([2 * c, 2 * c]), first_frame=0)
-    s._end_row[:] = s._row + 1  # one known frame: the one shown
+    s._end_row[:] = s._row + 1
     s.origin[1] = s.origin[0]
+    return s
+
+
+def test_a_pair_is_parted_along_its_gap_and_the_bigger_fish_gives_way_less():
+    # Two fish side by side, heading +x, closer than the clearance allows (one known frame,
+    # the one shown); the smaller one is half as long.
+    lengths = np.array([0.2, 0.1])
+    s = _side_by_side(lengths)
+    response = s.response
     where = s.placements()
     caps = response.avoidance.placed_capsules(
         where.row[:, None], where.origin[:, None, None], where.cos[:, None, None],
@@ -112,14 +119,8 @@ def test_a_fish_held_at_the_glass_leaves_its_neighbour_to_give_way_alone():
     # steps (beyond the contact and exact passes' two steps for one fish alone); the bounds
     # hold fish 1 where it is (as the glass does). Fish 0 alone parts them, by at most the
     # largest push.
-    s = Scheduler(default_graph(), 2, seed=1, body_length=LENGTH, avoidance=False)
+    s = _side_by_side(LENGTH)
     response = s.response
-    s.heading[:] = 0.0
-    s.cos[:], s.sin[:] = 1.0, 0.0
-    c = int(np.argmin(np.abs(s.database.poses[s.database.offset, RY])))
-    s._enter(np.arange(2), np.array([2 * c, 2 * c]), first_frame=0)
-    s._end_row[:] = s._row + 1  # one known frame: the one shown
-    s.origin[1] = s.origin[0]
     s._update_pose()
     step = float(s.database.max_step * s.scale[0])
     touch = 2 * HALF_WIDTH_BL * LENGTH
