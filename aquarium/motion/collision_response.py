@@ -21,6 +21,8 @@ shape): the bigger fish gives way less.
 Last, bodies that still overlap (their centrelines, not the capsules, which hold each body
 with room to spare) are parted by up to ``EXACT_STEPS`` more of the library's largest steps: a
 tail swept into a neighbour as a segment starts closes faster than the capsule pushes part.
+Bodies overlapping even after that get ``LAST_STEPS`` more: beside a fish held at the glass,
+the other fish gives way alone.
 
 Which pairs are tested: with up to ``ALL_PAIRS_MAX`` fish, every pair whose G are close enough
 to meet within the horizon; beyond, ``CROWD_SLICE`` fish in turn on one frame in
@@ -130,7 +132,8 @@ class CollisionResponse:
         # PUSH_BL_PER_S.
         contact = np.zeros(len(fish), dtype=bool)
         contact[a[touching]] = contact[b[touching]] = True
-        limit = np.where(contact, CONTACT_STEPS * self.max_step * where.scale[fish],
+        step = self.max_step * where.scale[fish]  # the library's largest step, per fish
+        limit = np.where(contact, CONTACT_STEPS * step,
                          PUSH_BL_PER_S * body_length[fish] / self.fps)
         shift = _limited(shift, limit)
         least = most = None
@@ -156,7 +159,6 @@ class CollisionResponse:
             if least is not None:
                 shift = np.clip(shift, least, most)
         if centrelines is not None and len(positions) <= ALL_PAIRS_MAX:
-            step = self.max_step * where.scale[fish]
             shift = self._part_bodies(shift, bodies, *near, fish, centrelines, body_length,
                                       limit + step * EXACT_STEPS, step * LAST_STEPS,
                                       least, most)
@@ -177,7 +179,8 @@ class CollisionResponse:
         part capsules at up to CONTACT_STEPS a frame can fall short only where the capsules
         close faster (a tail swept into a neighbour as a segment starts, at up to a third of
         a body length a frame in the libraries here); the bodies themselves are then a few
-        millimetres apart from touching, which one more library step (EXACT_STEPS) parts."""
+        millimetres apart from touching, which one more library step (EXACT_STEPS) parts, or,
+        where one fish of the pair is held at the glass, ``last`` more for the other."""
         lengths = body_length[fish]
         need = (HALF_WIDTH_BL + EXACT_CLEARANCE_BL / 2) * (lengths[a] + lengths[b])
         share_a = _share(lengths, a, b)

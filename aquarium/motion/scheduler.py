@@ -238,6 +238,9 @@ class Scheduler:
         self._next_uid = k
         self._keys = fish_random.stream_keys(self.seed, np.arange(k))
         self._draws = np.zeros(k, dtype=np.uint64)
+        # The packed poses seen as one 72-byte item per row: numpy gathers whole items in one
+        # pass, where a 2-D take copies each row in a loop of its own (see _update_pose).
+        self._library_rows = np.ascontiguousarray(db.poses).view(_POSE_ROW).reshape(-1)
         self._make_buffers()
         self.queues = ControlQueues(k)
         self.steering = Steering(self.rule, ARRIVE_RADIUS_M, "lookahead")
@@ -264,10 +267,8 @@ class Scheduler:
         self._pose_buffers = (np.zeros((k, 9)), np.zeros((k, 9)))
         self._poses = self._pose_buffers[self.frame_index % 2]
         self._scratch = np.empty((3, k))
-        # The same buffers and the packed poses seen as one 72-byte item per row: numpy gathers
-        # whole items in one pass, where a 2-D take copies each row in a loop of its own.
+        # The same buffers seen as one 72-byte item per row, like _library_rows.
         self._pose_rows = tuple(b.view(_POSE_ROW).reshape(k) for b in self._pose_buffers)
-        self._library_rows = np.ascontiguousarray(self.database.poses).view(_POSE_ROW).reshape(-1)
 
     def _uniform(self, fish: np.ndarray, n: int) -> np.ndarray:
         """(len(fish), n) uniform draws in [0, 1) from each fish's own stream."""
