@@ -5,10 +5,11 @@ One frame, in order (the loop of imgui-bundle's backend examples):
 1. ``poll_events``; the queued events are flushed once.
 2. ImGui gets the events and starts its frame; only then are its capture flags current, so the
    events it does not want go to the camera, picking and placement (``controls``).
-3. The simulation advances by the wall time that passed (a fixed-step clock).
-4. The scene, markers, plane grid and trail are drawn into an offscreen colour target (where the
+3. The scene, markers, plane grid and trail are drawn into an offscreen colour target (where the
    scene keeps its cached tank); screenshots and recording read it there, without the panel.
    The commands are flushed, so a software rasteriser draws them on its threads while:
+4. the simulation advances by the wall time that passed (a fixed-step clock), for the next
+   frame: what is drawn is one frame behind the simulation, and clicks pick what was drawn;
 5. the panel is laid out (on the CPU); it returns commands, carried out here (they show from
    the next frame on).
 6. The target is copied into the window, ImGui draws on top (the docked panel from its kept
@@ -194,17 +195,17 @@ class AquariumApp:
             wants_mouse, wants_keyboard = io.want_capture_mouse, io.want_capture_keyboard
         self.controls.handle(events, wants_mouse, wants_keyboard)
         t1 = time.perf_counter()
-        self.sim.update(wall_seconds)
-        t2 = time.perf_counter()
         # A capture reads the whole 3D view; otherwise what the opaque panel covers is left
         # undrawn (the panel's rectangle is last frame's: it only moves when it is collapsed
         # or the window is resized, and either shows at most one frame late).
         visible = (None if capturing or self.ui.panel_in_screenshot
                    else beside_panel(inset, size))
         self._draw_scene(size, visible)
-        # The rasteriser draws the scene on its threads while the panel is laid out.
+        # The rasteriser draws the scene on its threads while the simulation steps on.
         self.window.flush()
         self._finish_gl()
+        t2 = time.perf_counter()
+        self.sim.update(wall_seconds)
         t3 = time.perf_counter()
         if lay_out:
             commands = draw_panel(self.ui, self.sim, self.stats, self.camera.mode,
@@ -230,7 +231,7 @@ class AquariumApp:
         self.window.swap()
         self._finish_gl()
         t7 = time.perf_counter()
-        self._update_stats(wall_seconds, t1 - t0 + t4 - t3 + t6 - t5, t2 - t1, t3 - t2,
+        self._update_stats(wall_seconds, t1 - t0 + t4 - t3 + t6 - t5, t3 - t2, t2 - t1,
                            t5 - t4 + t7 - t6)
 
     def _draw_ui(self, draw_data, size: tuple[int, int], inset: int,
