@@ -143,21 +143,26 @@ class CollisionResponse:
             least[pushed], most[pushed] = bounds(fish[pushed], contact[pushed])
             shift = np.clip(shift, least, most)
         a, b, clear, share_a = a[touching], b[touching], clear[touching], share_a[touching]
+        active = np.arange(len(a))  # as in _part_bodies: the pairs whose answer can change
         for _ in range(CONTACT_SWEEPS if len(positions) <= ALL_PAIRS_MAX else 0):
             # A fish pushed off one body may be pushed into another: part what is still in
             # contact, from the shifted frame.
-            gap, direction = bodies.first_frame(shift).gaps(a, b, clear,
-                                                            np.ones((len(a), 1), dtype=bool))
-            deficit = clear - gap[:, 0]
+            pa, pb = a[active], b[active]
+            gap, direction = bodies.first_frame(shift).gaps(pa, pb, clear[active],
+                                                            np.ones((len(pa), 1), dtype=bool))
+            deficit = clear[active] - gap[:, 0]
             still = deficit > 0
             if not still.any():
                 break
             part = deficit[still, None] * direction[still, 0]
-            np.add.at(shift, a[still], part * share_a[still])
-            np.add.at(shift, b[still], part * (share_a[still] - 1))
+            before = shift.copy()
+            np.add.at(shift, pa[still], part * share_a[active][still])
+            np.add.at(shift, pb[still], part * (share_a[active][still] - 1))
             shift = _limited(shift, limit)
             if least is not None:
                 shift = np.clip(shift, least, most)
+            moved = np.any(shift != before, axis=1)
+            active = np.union1d(np.flatnonzero(moved[a] | moved[b]), active[still])
         if centrelines is not None and len(positions) <= ALL_PAIRS_MAX:
             shift = self._part_bodies(shift, bodies, *near, fish, centrelines, body_length,
                                       limit + step * EXACT_STEPS, step * LAST_STEPS,
@@ -190,6 +195,10 @@ class CollisionResponse:
         room = need - touch
         joints = None
         overlapping = np.arange(len(a))
+        # The pairs whose answer can differ from the last sweep's: those with a fish whose
+        # shift has changed since, and those still short of their distance. Any other pair
+        # would be found as it was, parting nothing, so it is not tested again.
+        active = np.arange(len(a))
         for sweep in range(EXACT_SWEEPS + LAST_SWEEPS):
             cap = limit if sweep < EXACT_SWEEPS else limit + last
             if sweep == EXACT_SWEEPS and not len(overlapping):
@@ -197,9 +206,8 @@ class CollisionResponse:
                 # the clearance), which the first sweeps leave in few frames of a crowd.
                 break
             size = np.sqrt(np.einsum("ni,ni->n", shift, shift))
-            maybe = np.flatnonzero(gap < room + size[a] + size[b])
-            now, _ = bodies.first_frame(shift).gaps(a[maybe], b[maybe], room[maybe],
-                                                    np.ones((len(maybe), 1), bool))
+            maybe = active[gap[active] < room[active] + size[a[active]] + size[b[active]]]
+            now = bodies.first_frame(shift).least_gaps(a[maybe], b[maybe], room[maybe])
             meet = maybe[now[:, 0] < room[maybe]]
             if not len(meet):
                 break
@@ -219,11 +227,14 @@ class CollisionResponse:
             apart = np.where((dist > 1e-9)[:, None], off, now_a[:, 0] - now_b[:, 0])
             unit = apart / np.maximum(np.linalg.norm(apart, axis=1), 1e-300)[:, None]
             part = deficit[still, None] * unit[still]
+            before = shift.copy()
             np.add.at(shift, pa[still], part * share_a[meet][still])
             np.add.at(shift, pb[still], part * (share_a[meet][still] - 1))
             shift = _limited(shift, cap)
             if least is not None:
                 shift = np.clip(shift, least, most)
+            moved = np.any(shift != before, axis=1)
+            active = np.union1d(np.flatnonzero(moved[a] | moved[b]), meet[still])
         return shift
 
     def largest_push(self, scale: np.ndarray) -> np.ndarray:
@@ -312,34 +323,52 @@ class _Capsules:
         where the gap is below ``clear`` (P,) m on frames ``valid`` (P, H), with its
         direction; elsewhere a lower bound (the capsules' bounding spheres' gap, which never
         pushes) with none, and +inf on frames not valid."""
-        off = self.centre[a][:, :, :, None] - self.centre[b][:, :, None]  # (P, H, 2, 2, 3)
-        radii = self.radius[a][:, :, :, None] + self.radius[b][:, :, None]
-        # The bounding spheres' gap bounds the capsules' from below: only pairs of capsules
-        # whose spheres come within the clearance can push.
-        gap = np.sqrt(np.einsum("...i,...i->...", off, off)) - radii
-        gap[~valid] = np.inf
-        close = gap < clear[:, None, None, None]
-        direction = np.zeros((*close.shape[:2], 3))
-        r, t, p, q = np.nonzero(close)
+        gap, close, off, dist = self._capsule_gaps(a, b, clear, valid)
+        direction = np.zeros((*gap.shape[:2], 3))
+        r, t, p, q = close
         if not len(r):
             return gap.min(axis=(2, 3)), direction
-        fa, fb = a[r], b[r]
-        caps = self.caps
-        off = closest_offset(caps[fa, t, p], caps[fa, t, p + 1], caps[fb, t, q],
-                             caps[fb, t, q + 1])
-        dist = np.sqrt(np.einsum("...i,...i->...", off, off))
-        gap[r, t, p, q] = dist - self.pads[fa, t, p] - self.pads[fb, t, q]
         # Axes that touch give no direction: part the capsules' middles instead.
+        fa, fb = a[r], b[r]
         off = np.where((dist > 1e-9)[:, None], off,
                        self.centre[fa, t, p] - self.centre[fb, t, q])
         unit = off / np.maximum(np.sqrt(np.einsum("...i,...i->...", off, off)), 1e-300)[:, None]
-        flat = gap.reshape(*close.shape[:2], 4)
+        flat = gap.reshape(*gap.shape[:2], 4)
         best = flat.argmin(axis=-1)
         least = np.take_along_axis(flat, best[..., None], axis=-1)[..., 0]
         # The direction of the closest capsule pair of each (pair, frame) that has one.
         chosen = (p * 2 + q) == best[r, t]
         direction[r[chosen], t[chosen]] = unit[chosen]
         return least, direction
+
+    def least_gaps(self, a: np.ndarray, b: np.ndarray, clear: np.ndarray) -> np.ndarray:
+        """The least gaps (P, H) of :meth:`gaps` on every frame, without their directions."""
+        return self._capsule_gaps(a, b, clear, None)[0].min(axis=(2, 3))
+
+    def _capsule_gaps(self, a: np.ndarray, b: np.ndarray, clear: np.ndarray,
+                      valid: np.ndarray | None):
+        """Gaps (P, H, 2, 2) m between each capsule of fish ``a`` (P,) and each of fish ``b``
+        (P,), exact where below ``clear`` (P,) m on frames ``valid`` (P, H) (None: all),
+        else the bounding spheres' gap; with the exact ones' indices (r, t, p, q) into it,
+        their closest-point offsets (E, 3) and distances (E,) m."""
+        off = self.centre[a][:, :, :, None] - self.centre[b][:, :, None]  # (P, H, 2, 2, 3)
+        radii = self.radius[a][:, :, :, None] + self.radius[b][:, :, None]
+        # The bounding spheres' gap bounds the capsules' from below: only pairs of capsules
+        # whose spheres come within the clearance can push.
+        gap = np.sqrt(np.einsum("...i,...i->...", off, off)) - radii
+        if valid is not None:
+            gap[~valid] = np.inf
+        close = np.nonzero(gap < clear[:, None, None, None])
+        r, t, p, q = close
+        if not len(r):
+            return gap, close, None, None
+        fa, fb = a[r], b[r]
+        caps = self.caps
+        off = closest_offset(caps[fa, t, p], caps[fa, t, p + 1], caps[fb, t, q],
+                             caps[fb, t, q + 1])
+        dist = np.sqrt(np.einsum("...i,...i->...", off, off))
+        gap[r, t, p, q] = dist - self.pads[fa, t, p] - self.pads[fb, t, q]
+        return gap, close, off, dist
 
 
 def remaining_boxes(db: SegmentDatabase) -> tuple[np.ndarray, np.ndarray]:
