@@ -76,6 +76,7 @@ def test_a_click_selects_the_fish_and_a_click_on_water_places_its_point(display,
     # A click on the panel neither places a point nor changes the selection.
     assert result["queued_after_panel_click"] == 1
     assert result["selected_after_panel_click"] == result["fish"]
+    assert result["zoom_redraws"] == 5  # its queue numbers move with every view
     # The fish swims to it: G within the 0.05 m arrival radius, well inside 100 s.
     assert result.get("frames_to_reach") is not None
     assert result["final_distance"] <= 0.05 + 1e-9
@@ -93,6 +94,8 @@ def test_a_drag_orbits_and_selects_nothing(display, tmp_path):
     # Idle, the panel's kept pixels are redrawn once per REFRESH_S at most (the first of
     # them may fall due at once).
     assert result["idle_redraws"] <= result["idle_seconds"] / REFRESH_S + 1
+    # Orbiting with no queue numbers drawn changes nothing the panel shows: as idle.
+    assert result["orbit_redraws"] <= result["orbit_seconds"] / REFRESH_S + 1
 
 
 def test_screenshot_video_and_pose_log(display, tmp_path):

@@ -132,6 +132,12 @@ def select_and_place(out: Path) -> dict:
     driver.click(120, 300)  # on the panel
     result["queued_after_panel_click"] = len(app.sim.scheduler.queued_points(fish))
     result["selected_after_panel_click"] = app.ui.selected
+    # The selected fish's queue numbers follow the view: each new view lays ImGui out again.
+    before = app.panel_cache.redraws
+    for notch in range(5):
+        app.camera.zoom_by(1.0 if notch % 2 else -1.0, 700, 400, app.window.framebuffer_size)
+        driver.pump(1)
+    result["zoom_redraws"] = app.panel_cache.redraws - before
     # Swim: the scheduler alone, frame by frame, until the queue is empty.
     for frame in range(3000):
         if not len(app.sim.scheduler.queued_points(fish)):
@@ -167,6 +173,14 @@ def drag_orbits(out: Path) -> dict:
     driver.pump(20)
     result["idle_redraws"] = app.panel_cache.redraws - before
     result["idle_seconds"] = time.perf_counter() - started
+    # Orbiting with no queue numbers on screen: nothing the panel shows changes either.
+    driver.key("1")
+    before, started = app.panel_cache.redraws, time.perf_counter()
+    for _ in range(20):
+        app.camera.orbit(0.01)
+        driver.pump(1)
+    result["orbit_redraws"] = app.panel_cache.redraws - before
+    result["orbit_seconds"] = time.perf_counter() - started
     driver.close()
     return result
 

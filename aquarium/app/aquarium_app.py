@@ -251,12 +251,15 @@ class AquariumApp:
 
     def _ui_key(self, size: tuple[int, int], inset: int) -> tuple:
         """What ImGui's drawing depends on beyond its own state: the sizes, the panel's
-        place, the view (labels follow the markers), the selected fish's queue and whether
-        it records."""
+        place, the camera's mode, the view while queue numbers are drawn (they follow the
+        markers, :meth:`_draw_labels`), the selected fish's queue and whether it records.
+        A camera orbiting with no numbers drawn leaves the panel kept."""
         selected = self.ui.selected
         queued = (len(self.sim.scheduler.queued_points(selected))
                   if selected is not None and selected < self.sim.n_fish else 0)
-        return (size, self.window.window_size, inset, self.camera.view_key(), selected, queued,
+        view = (self.camera.view_key() if queued and self.ui.show_markers
+                else self.camera.mode)
+        return (size, self.window.window_size, inset, view, selected, queued,
                 self.recorder is None)
 
     def _panel_inset(self, size: tuple[int, int]) -> int:
