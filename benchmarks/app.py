@@ -7,7 +7,8 @@ from the packaged library. The frame-time breakdown (scheduler, upload, draw, UI
 measured in a second pass that waits for the GL after each stage (``profile``), so its stages
 are true; the rates come from the pass without waiting. Under Xvfb the swap interval does not
 cap the rate (docs/GL-NOTES.md), so these are uncapped frame times. ``--scene`` picks the full
-aquarium (the default, what ``aquarium app`` opens) or the bare tank.
+aquarium (the default, what ``aquarium app`` opens) or the bare tank. ``fps_100_paused`` is
+100 fish with a still camera and the simulation paused: what the window's drawing alone allows.
 """
 
 from __future__ import annotations
@@ -48,8 +49,10 @@ def display():
         server.wait()
 
 
-def measure(n_fish, length, orbit, seconds, repeats, profile=False, scene="full"):
-    """Best and median fps over ``repeats`` runs of ``seconds``, and the mean stage times."""
+def measure(n_fish, length, orbit, seconds, repeats, profile=False, scene="full",
+            paused=False):
+    """Best and median fps over ``repeats`` runs of ``seconds``, and the mean stage times;
+    ``paused``: with the simulation paused (the window's own cost alone)."""
     from aquarium.app.aquarium_app import AppOptions, AquariumApp
     from aquarium.motion.synthetic_library import DEFAULT_LIBRARY_ASSET, read_default_library
     from aquarium.render.features import scene_features
@@ -59,6 +62,7 @@ def measure(n_fish, length, orbit, seconds, repeats, profile=False, scene="full"
                          orbit_per_frame=ORBIT_RAD_PER_FRAME if orbit else 0.0,
                          profile=profile, features=scene_features(scene))
     app = AquariumApp(options, title="Aquarium benchmark")
+    app.sim.clock.paused = paused
     try:
         rates, stages = [], []
         last = time.perf_counter()
@@ -102,6 +106,8 @@ def main() -> None:
         orbit = {name: measure(n, length, True, args.seconds, args.repeats, scene=args.scene)
                  for name, (n, length) in CASES.items()}
         breakdown = measure(100, None, False, args.seconds, 1, profile=True, scene=args.scene)
+        paused = measure(100, None, False, args.seconds, args.repeats, scene=args.scene,
+                         paused=True)
     print(json.dumps({
         "benchmark": "app",
         "size": list(SIZE),
@@ -111,6 +117,7 @@ def main() -> None:
         "fps_median": {name: r["median"] for name, r in still.items()},
         "fps_orbit_median": {name: r["median"] for name, r in orbit.items()},
         "ms_per_frame_100_fish": breakdown["ms"],
+        "fps_100_paused": paused["best"],
     }))
 
 
