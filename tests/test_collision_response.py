@@ -142,3 +142,13 @@ def test_a_fish_held_at_the_glass_leaves_its_neighbour_to_give_way_alone():
     moved = joints.copy()
     moved[0] += shift[0]
     assert centreline_distance(moved[:1], moved[1:])[0] >= touch
+
+
+def test_a_fish_squeezed_between_two_others_works_its_way_out():
+    # 30 fish of 0.2 m, seed 6: at frame 986 one fish is pushed by a third onto one held on
+    # the floor margin. Parting such a chain takes more passes than one pair does; the last
+    # passes go on while each leaves the bodies less deep in each other, so no bodies
+    # overlap in any frame.
+    s = Scheduler(default_graph(), 30, seed=6, body_length=LENGTH)
+    frames = np.array([s.advance().copy() for _ in range(1000)])
+    assert overlap_fraction(frames, s.body_length) == 0.0

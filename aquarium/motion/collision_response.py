@@ -21,8 +21,9 @@ shape): the bigger fish gives way less.
 Last, bodies that still overlap (their centrelines, not the capsules, which hold each body
 with room to spare) are parted by up to ``EXACT_STEPS`` more of the library's largest steps: a
 tail swept into a neighbour as a segment starts closes faster than the capsule pushes part.
-Bodies overlapping even after that get ``LAST_STEPS`` more: beside a fish held at the glass,
-the other fish gives way alone.
+Bodies overlapping even after that get ``LAST_STEPS`` more, over further sweeps for as long as
+each leaves the bodies less deep in each other: beside a fish held at the glass, the other
+fish gives way alone, and a fish squeezed between two held ones works its way out.
 
 Which pairs are tested: with up to ``ALL_PAIRS_MAX`` fish, every pair whose G are close enough
 to meet within the horizon; beyond, ``CROWD_SLICE`` fish in turn on one frame in
@@ -62,12 +63,13 @@ CONTACT_STEPS = 1.0
 # ... and bodies (centrelines) still overlapping after that at most this many more.
 EXACT_STEPS = 1.0
 EXACT_SWEEPS = 3
-# ... and bodies still overlapping after those sweeps, this many more steps over as many more
-# sweeps: by the glass a fish whose neighbour is held there must give way alone (at 30 fish of
-# 0.2 m the overlaps left began so: a fish beside another under the surface turning its tail
-# into it, the other unable to rise).
+# ... and bodies still overlapping after those sweeps, this many more steps over up to as many
+# more sweeps, while each leaves them less deep in each other: by the glass a fish whose
+# neighbour is held there must give way alone (at 30 fish of 0.2 m the overlaps left began
+# so: a fish beside another under the surface turning its tail into it, the other unable to
+# rise), and a fish squeezed between two held ones takes a few sweeps to find the way out.
 LAST_STEPS = 1.0
-LAST_SWEEPS = 4
+LAST_SWEEPS = 8
 # Gap kept between the bodies themselves in that last pass (body lengths): above rounding,
 # far below what shows.
 EXACT_CLEARANCE_BL = 0.01
@@ -175,8 +177,9 @@ class CollisionResponse:
         """``shift`` (n, 3) m of ``fish`` (n,) with those of the pairs ``a``, ``b`` (P,)
         (indices into fish) whose bodies, as shown after it, still overlap parted by their
         centrelines' deficit, each fish's shift held to ``limit`` (n,) m over EXACT_SWEEPS
-        sweeps, then to ``limit + last`` (n,) m over LAST_SWEEPS more for the pairs whose
-        bodies still overlap, and always to ``least``, ``most``. Only pairs whose shifted
+        sweeps, then to ``limit + last`` (n,) m over up to LAST_SWEEPS more while bodies
+        still overlap and each sweep leaves them less deep, and always to ``least``,
+        ``most``. Only pairs whose shifted
         capsules (``bodies``, frame 0) meet can overlap, and only pairs whose capsules' ``gap``
         (P,) m (a lower bound) before the shift is within the two fish's shifts can meet.
 
@@ -199,6 +202,7 @@ class CollisionResponse:
         # shift has changed since, and those still short of their distance. Any other pair
         # would be found as it was, parting nothing, so it is not tested again.
         active = np.arange(len(a))
+        last_depth = np.inf
         for sweep in range(EXACT_SWEEPS + LAST_SWEEPS):
             cap = limit if sweep < EXACT_SWEEPS else limit + last
             if sweep == EXACT_SWEEPS and not len(overlapping):
@@ -223,6 +227,12 @@ class CollisionResponse:
             overlapping = meet[dist < touch[meet]]
             if not still.any():
                 break
+            depth = np.maximum(touch[meet] - dist, 0.0).sum()  # m, over the bodies overlapping
+            if sweep > EXACT_SWEEPS and depth >= last_depth:
+                # A last sweep that left them no less deep in each other: what is left is
+                # held (by the glass, the box), and more sweeps would find it so again.
+                break
+            last_depth = depth
             # Axes that touch give no direction: part the fish's snouts instead.
             apart = np.where((dist > 1e-9)[:, None], off, now_a[:, 0] - now_b[:, 0])
             unit = apart / np.maximum(np.linalg.norm(apart, axis=1), 1e-300)[:, None]
