@@ -5,7 +5,8 @@ Runs ``AquariumApp`` frame by frame under the display in ``DISPLAY`` (or an Xvfb
 with a still camera and with the camera orbiting every frame, for 10, 100 and 1000 small fish
 from the packaged library. The frame-time breakdown (scheduler, upload, draw, UI, present) is
 measured in a second pass that waits for the GL after each stage (``profile``), so its stages
-are true; the rates come from the pass without waiting. Under Xvfb the swap interval does not
+are true, and that simulates exactly one step a frame (the library's frame: what a frame that
+steps costs); the rates come from the pass without waiting. Under Xvfb the swap interval does not
 cap the rate (docs/GL-NOTES.md), so these are uncapped frame times. ``--scene`` picks the full
 aquarium (the default, what ``aquarium app`` opens) or the bare tank. ``fps_100_paused`` is
 100 fish with a still camera and the simulation paused: what the window's drawing alone allows.
@@ -63,6 +64,7 @@ def measure(n_fish, length, orbit, seconds, repeats, profile=False, scene="full"
                          profile=profile, features=scene_features(scene))
     app = AquariumApp(options, title="Aquarium benchmark")
     app.sim.clock.paused = paused
+    one_step = app.sim.clock.dt
     try:
         rates, stages = [], []
         last = time.perf_counter()
@@ -75,7 +77,9 @@ def measure(n_fish, length, orbit, seconds, repeats, profile=False, scene="full"
             totals = np.zeros(5)
             while time.perf_counter() - start < seconds:
                 now = time.perf_counter()
-                app.frame(now - last)
+                # The profile pass's frames are slowed by its waits: fed the wall time, the
+                # clock would take more steps a frame to catch up than the rates' pass does.
+                app.frame(one_step if profile else now - last)
                 last = now
                 frames += 1
                 s = app.stats
