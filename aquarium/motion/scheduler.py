@@ -436,7 +436,7 @@ class Scheduler:
             self.heading[ending] = heading
             self.cos[ending] = np.cos(heading)
             self.sin[ending] = np.sin(heading)
-            chosen = self._choose(ending, db.move_end_state(self.moves[ending]))
+            chosen = self._choose(ending, db.move_end_state(self._moves_of(ending)))
             self._enter(ending, chosen, first_frame=1)
         self.frame_index += 1
         self._update_pose()
@@ -449,6 +449,10 @@ class Scheduler:
     def moves(self) -> np.ndarray:
         """(K,) the moves the fish are in: ``2 * segment + mirrored``."""
         return 2 * self.segment + (self.flip < 0)
+
+    def _moves_of(self, fish: np.ndarray) -> np.ndarray:
+        """(n,) the moves ``fish`` (n,) are in (:attr:`moves` of those fish alone)."""
+        return 2 * self.segment[fish] + (self.flip[fish] < 0)
 
     # ---------------------------------------------------------------------------------------
     # internals
@@ -546,7 +550,7 @@ class Scheduler:
         if len(unknown):
             self._end_slack_low[unknown], self._end_slack_high[unknown] = recovery_slack(
                 self.paths, self.lower[unknown], self.upper[unknown], self.next_origin[unknown],
-                self.next_heading[unknown], self.database.move_end_state(self.moves[unknown]),
+                self.next_heading[unknown], self.database.move_end_state(self._moves_of(unknown)),
                 self.scale[unknown],
             )
         # (less a nanometre, so that rounding never takes the end just outside)
@@ -721,7 +725,7 @@ class Scheduler:
         near = self.avoidance.neighbours(fish, where, self.origin, self.frame_index,
                                          self.database.max_step)
         gap = self.avoidance.clearance(self.origin[fish], self.cos[fish], self.sin[fish],
-                                       self.scale[fish], self.moves[fish][:, None], near, where,
+                                       self.scale[fish], self._moves_of(fish)[:, None], near, where,
                                        first_frame=0, frames=frames)
         return gap[:, 0] >= 0
 
