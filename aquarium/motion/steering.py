@@ -154,7 +154,7 @@ class Steering:
         cos, sin = np.cos(heading)[:, None], np.sin(heading)[:, None]
         g = start[:, None, :] + scale[:, None, None] * rotate_y(local, cos, sin)
         to_target = target[:, None, :] - g
-        d = np.linalg.norm(to_target, axis=-1)  # (n, L)
+        d = np.sqrt(np.einsum("nli,nli->nl", to_target, to_target))  # (n, L)
         t = elapsed[:, None] + np.arange(g.shape[1])[None, :]
         valid = self.valid[segment]
         inside = (d <= self.arrive_radius) & valid
