@@ -221,13 +221,13 @@ class Steering:
             d, t, valid, arrived, first, ry, to_target = self._evaluate(
                 req.target[f], req.scale[f], start[rows], heading[rows], seg, elapsed[rows]
             )
-            # How far the chain's end must still turn to face the target.
+            # Estimated arrival from the chain's end (padding repeats the last frame): how far
+            # it must still turn to face the target, swim ahead and climb.
             last = to_target[:, -1]
             bearing = np.abs(wrap_angle(np.arctan2(-last[:, 2], last[:, 0]) - ry[:, -1]))
-            # Estimated arrival from the chain's end (padding repeats the last frame).
             end_t = elapsed[rows] + db.length[move_segment(seg)] - 1
-            ahead = np.hypot(to_target[:, -1, 0], to_target[:, -1, 2]) / scale_step[f]
-            climb = self.climb.frames(db.move_end_state(seg), to_target[:, -1, 1] / req.scale[f])
+            ahead = np.hypot(last[:, 0], last[:, 2]) / scale_step[f]
+            climb = self.climb.frames(db.move_end_state(seg), last[:, 1] / req.scale[f])
             rest = np.maximum(ahead + bearing / self.turn_rate, climb)
             eta = end_t + ESTIMATE_WEIGHT * rest
             t_arrive = elapsed[rows] + first
