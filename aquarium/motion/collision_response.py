@@ -126,8 +126,7 @@ class CollisionResponse:
         part = speed[push, None] * direction[rows[push], worst[push]]  # (P, 3), moves a off b
         share_a = _share(body_length[fish], a, b)
         shift = np.zeros((len(fish), 3))
-        np.add.at(shift, a, part * share_a)
-        np.add.at(shift, b, part * (share_a - 1))
+        _part(shift, a, b, part, share_a)
         # Bodies in contact now are kept from entering each other at up to the fastest a fish
         # swims (CONTACT_STEPS of the library's largest step): two bodies that meet slide
         # along each other rather than pass through; the anticipating nudge is held to
@@ -145,7 +144,7 @@ class CollisionResponse:
             least[pushed], most[pushed] = bounds(fish[pushed], contact[pushed])
             shift = np.clip(shift, least, most)
         a, b, clear, share_a = a[touching], b[touching], clear[touching], share_a[touching]
-        active = np.arange(len(a))  # as in _part_bodies: the pairs whose answer can change
+        active = np.arange(len(a))  # the pairs whose answer can change (_retested)
         for _ in range(CONTACT_SWEEPS if len(positions) <= ALL_PAIRS_MAX else 0):
             # A fish pushed off one body may be pushed into another: part what is still in
             # contact, from the shifted frame.
@@ -158,13 +157,11 @@ class CollisionResponse:
                 break
             part = deficit[still, None] * direction[still, 0]
             before = shift.copy()
-            np.add.at(shift, pa[still], part * share_a[active][still])
-            np.add.at(shift, pb[still], part * (share_a[active][still] - 1))
+            _part(shift, pa[still], pb[still], part, share_a[active][still])
             shift = _limited(shift, limit)
             if least is not None:
                 shift = np.clip(shift, least, most)
-            moved = np.any(shift != before, axis=1)
-            active = np.union1d(np.flatnonzero(moved[a] | moved[b]), active[still])
+            active = _retested(before, shift, a, b, active[still])
         if centrelines is not None and len(positions) <= ALL_PAIRS_MAX:
             shift = self._part_bodies(shift, bodies, *near, fish, centrelines, body_length,
                                       limit + step * EXACT_STEPS, step * LAST_STEPS,
@@ -198,10 +195,7 @@ class CollisionResponse:
         room = need - touch
         joints = None
         overlapping = np.arange(len(a))
-        # The pairs whose answer can differ from the last sweep's: those with a fish whose
-        # shift has changed since, and those still short of their distance. Any other pair
-        # would be found as it was, parting nothing, so it is not tested again.
-        active = np.arange(len(a))
+        active = np.arange(len(a))  # the pairs whose answer can change (_retested)
         last_depth = np.inf
         for sweep in range(EXACT_SWEEPS + LAST_SWEEPS):
             cap = limit if sweep < EXACT_SWEEPS else limit + last
@@ -238,13 +232,11 @@ class CollisionResponse:
             unit = apart / np.maximum(np.linalg.norm(apart, axis=1), 1e-300)[:, None]
             part = deficit[still, None] * unit[still]
             before = shift.copy()
-            np.add.at(shift, pa[still], part * share_a[meet][still])
-            np.add.at(shift, pb[still], part * (share_a[meet][still] - 1))
+            _part(shift, pa[still], pb[still], part, share_a[meet][still])
             shift = _limited(shift, cap)
             if least is not None:
                 shift = np.clip(shift, least, most)
-            moved = np.any(shift != before, axis=1)
-            active = np.union1d(np.flatnonzero(moved[a] | moved[b]), meet[still])
+            active = _retested(before, shift, a, b, meet[still])
         return shift
 
     def largest_push(self, scale: np.ndarray) -> np.ndarray:
@@ -302,6 +294,24 @@ def _share(lengths: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     (n,) m: inversely to mass (length cubed, fish of one shape), b takes the rest."""
     mass = lengths ** 3
     return (mass[b] / (mass[a] + mass[b]))[:, None]
+
+
+def _part(shift: np.ndarray, a: np.ndarray, b: np.ndarray, part: np.ndarray,
+          share_a: np.ndarray) -> None:
+    """Add each pair's ``part`` (P, 3) m, which moves fish ``a`` (P,) off fish ``b`` (P,), to
+    ``shift`` (n, 3) in place: ``share_a`` (P, 1) of it to a, the rest against b."""
+    np.add.at(shift, a, part * share_a)
+    np.add.at(shift, b, part * (share_a - 1))
+
+
+def _retested(before: np.ndarray, shift: np.ndarray, a: np.ndarray, b: np.ndarray,
+              short: np.ndarray) -> np.ndarray:
+    """The pairs (sorted indices into ``a``, ``b`` (P,)) a sweep must test again, after one
+    that took the fish's shifts from ``before`` to ``shift`` (n, 3): those with a fish whose
+    shift changed, and the pairs ``short`` of their distance. Any other pair would be found
+    as it was, parting nothing."""
+    moved = np.any(shift != before, axis=1)
+    return np.union1d(np.flatnonzero(moved[a] | moved[b]), short)
 
 
 def _limited(shift: np.ndarray, limit: np.ndarray) -> np.ndarray:

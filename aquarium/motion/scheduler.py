@@ -448,10 +448,10 @@ class Scheduler:
     @property
     def moves(self) -> np.ndarray:
         """(K,) the moves the fish are in: ``2 * segment + mirrored``."""
-        return 2 * self.segment + (self.flip < 0)
+        return self._moves_of(slice(None))
 
-    def _moves_of(self, fish: np.ndarray) -> np.ndarray:
-        """(n,) the moves ``fish`` (n,) are in (:attr:`moves` of those fish alone)."""
+    def _moves_of(self, fish: np.ndarray | slice) -> np.ndarray:
+        """(n,) the moves ``fish`` (n,) are in: ``2 * segment + mirrored``."""
         return 2 * self.segment[fish] + (self.flip[fish] < 0)
 
     # ---------------------------------------------------------------------------------------
