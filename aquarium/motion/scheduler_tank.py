@@ -246,9 +246,14 @@ def move_allowed(
     n_paths = bounds.table.shape[-1]
     boxes = np.take(bounds.items, column).view(bounds.table.dtype).reshape(
         *column.shape, 6, n_paths)  # (n, ..., 6, P)
-    need = _quantise_up(room / scale).T.reshape(n, *trailing, 6)
-    need = np.where(move_mirrored(move)[..., None], need[..., _MIRRORED_ROWS], need)
-    fits = boxes >= need[..., None]  # (n, ..., 6, P)
+    # Each state's need as captured and as mirrored, side by side as 12-byte items (2 n,);
+    # each candidate gathers its own in one pass (a broadcast np.where over the candidates'
+    # rows cost three times as much).
+    need = _quantise_up(room / scale).T  # (n, 6)
+    pair = np.stack([need, need[:, _MIRRORED_ROWS]], axis=1)  # (n, 2, 6)
+    which = np.arange(0, 2 * n, 2).reshape(n, *trailing) + move_mirrored(move)
+    need = np.take(pair.view(_NEED_ITEM).reshape(2 * n), which).view(np.int16)
+    fits = boxes >= need.reshape(*which.shape, 6, 1)  # (n, ..., 6, P)
     word = _WORDS.get(n_paths)
     if word is None:
         return fits.all(axis=-2).any(axis=-1)
@@ -264,6 +269,8 @@ def move_allowed(
 # The room's rows as a mirrored candidate meets them: y's lower and upper faces swapped.
 _MIRRORED_ROWS = np.array([0, 4, 2, 3, 1, 5])
 _WORDS = {1: np.uint8, 2: np.uint16, 4: np.uint32, 8: np.uint64}
+# A state's six int16 needs as one item.
+_NEED_ITEM = np.dtype((np.void, 12))
 
 
 @dataclass(frozen=True)
