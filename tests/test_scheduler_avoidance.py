@@ -173,3 +173,41 @@ def test_a_blocked_chooser_in_a_crowd_takes_its_clear_candidate():
             assert chosen[0] == clear
             checked += 1
     assert checked >= 3
+
+
+def test_a_crowd_tests_a_budget_of_its_choosers_when_more_choose_at_once():
+    # With more choosers in one frame than CHOOSER_BUDGET (crowds of hundreds or thousands),
+    # a hashed share of CHOOSER_BUDGET is tested and up to BLOCKED_BUDGET of those, blocked,
+    # take a clear candidate (before, the budgeted share was handed to the crowd's once-a-frame
+    # gate again, which had just closed, so no chooser in such a frame was ever tested).
+    from aquarium.motion.avoidance import ALL_PAIRS_MAX
+    from aquarium.motion.scheduler import BLOCKED_BUDGET, CHOOSER_BUDGET, COMFORT_BL, CROWD_EVERY
+
+    s = Scheduler(default_graph(), ALL_PAIRS_MAX + 60, seed=4, body_length=0.2, response=False)
+    moves = np.arange(2 * s.database.n_segments)
+    for _ in range(300):
+        s.advance()
+        if s.frame_index % CROWD_EVERY:
+            continue
+        pairs = []
+        for f in range(s.n_fish):
+            fish = np.array([f])
+            where = s.placements()
+            near = s.avoidance.neighbours(fish, where, s.poses[:, :3], s.frame_index,
+                                          s.database.max_step)
+            comfort = COMFORT_BL * s.body_length[fish]
+            gap = s.avoidance.clearance(s.origin[fish], s.cos[fish], s.sin[fish],
+                                        s.scale[fish], moves[None], near, where, comfort)[0]
+            if np.any(gap < comfort) and np.any(gap >= comfort):
+                pairs.append((f, moves[gap < comfort][0], moves[gap >= comfort][0]))
+        if len(pairs) > CHOOSER_BUDGET:
+            break
+    else:
+        raise AssertionError("no frame had enough choosers with a blocked and a clear move")
+    fish = np.array([p[0] for p in pairs])
+    candidates = np.array([[p[1], p[2]] for p in pairs])
+    s._crowd_tested = -1
+    chosen = s._clearest(fish, candidates)
+    # Every tested chooser is blocked on its first candidate, so exactly BLOCKED_BUDGET switch.
+    assert np.sum(chosen == candidates[:, 1]) == BLOCKED_BUDGET
+    assert np.all((chosen == candidates[:, 0]) | (chosen == candidates[:, 1]))

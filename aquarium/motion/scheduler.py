@@ -661,13 +661,10 @@ class Scheduler:
 
         The first candidate alone is tested first: it is usually clear, and testing one
         instead of W is what keeps avoidance cheap."""
-        avoid = self.avoidance
-        where = self.placements()
         rows = np.arange(len(fish))
         first = (candidates >= 0).argmax(axis=1)
         chosen = candidates[rows, first]
-        crowd = self.n_fish > ALL_PAIRS_MAX
-        if crowd and (self.frame_index % CROWD_EVERY or self._crowd_tested == self.frame_index):
+        if not self._clearance_due():
             return chosen
         self._crowd_tested = self.frame_index
         # In crowds of thousands only so many choosers a frame are tested (a different share
@@ -676,9 +673,26 @@ class Scheduler:
             spread = (fish.astype(np.uint64) * np.uint64(2654435761)
                       + np.uint64(self.frame_index)) % np.uint64(2**32)
             tested = np.sort(np.argsort(spread, kind="stable")[:CHOOSER_BUDGET])
-            chosen[tested] = self._clearest(fish[tested], candidates[tested], None
-                                            if state is None else state[tested])
+            chosen[tested] = self._clear_of_others(
+                fish[tested], candidates[tested], chosen[tested],
+                None if state is None else state[tested])
             return chosen
+        return self._clear_of_others(fish, candidates, chosen, state)
+
+    def _clearance_due(self) -> bool:
+        """Whether :meth:`_clearest` tests its choosers now: always in a tank of at most
+        ``ALL_PAIRS_MAX`` fish; in a crowd, at its first call in one frame of ``CROWD_EVERY``."""
+        if self.n_fish <= ALL_PAIRS_MAX:
+            return True
+        return not (self.frame_index % CROWD_EVERY or self._crowd_tested == self.frame_index)
+
+    def _clear_of_others(self, fish: np.ndarray, candidates: np.ndarray, chosen: np.ndarray,
+                         state: np.ndarray | None) -> np.ndarray:
+        """:meth:`_clearest`'s clearance test on every one of ``fish`` (n,), no gate and no
+        budget; ``chosen`` (n,) are their first candidates, the answer where they are clear."""
+        avoid = self.avoidance
+        where = self.placements()
+        crowd = self.n_fish > ALL_PAIRS_MAX
         near = avoid.neighbours(fish, where, self._poses[:, POSITION], self.frame_index,
                                 self.database.max_step)
         if not near.shape[1]:
