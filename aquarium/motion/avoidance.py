@@ -208,7 +208,15 @@ class Avoidance:
         n, w = moves.shape
         seg, flip = move_segment(np.maximum(moves, 0)), move_flip(np.maximum(moves, 0))
         length = db.length[seg]
-        h = int(min(frames, length.max() - first_frame)) if n else 0
+        span = int(min(frames, length.max() - first_frame)) if n else 0
+        j = np.maximum(neighbours, 0)  # (n, M)
+        # Frames past the end of every neighbour's plan meet nothing known: only the first h
+        # are tested. (The scores still reduce over all ``span`` frames, the rest +inf, so that
+        # the sum of depths adds in the same order whatever h is.)
+        known = np.where(neighbours >= 0, where.end_row[j] - where.row[j], 0)
+        h = min(span, int(known.max(initial=0)))
+        if h <= 0:
+            return np.where(moves >= 0, np.inf, -np.inf)  # nothing known to meet
         m = np.arange(h)
         shown = first_frame + m  # the candidate's frames, m frames from now
         crow = db.offset[seg][..., None] + np.minimum(shown, length[..., None] - 1)  # (n, W, H)
@@ -217,7 +225,6 @@ class Avoidance:
                                  sin[:, None, None, None], scale[:, None, None, None],
                                  flip[..., None, None])  # (n, W, H, 3, 3)
         cpad = self.pad[crow] * scale[:, None, None, None]  # (n, W, H, 2)
-        j = np.maximum(neighbours, 0)  # (n, M)
         jrow = where.row[j][..., None] + m  # (n, M, H)
         jvalid = (jrow < where.end_row[j][..., None]) & (neighbours >= 0)[..., None]
         jrow = np.minimum(jrow, where.end_row[j][..., None] - 1)
@@ -226,7 +233,7 @@ class Avoidance:
                                  where.cos[j][..., None, None], where.sin[j][..., None, None],
                                  scale_j, where.flip[j][..., None, None])  # (n, M, H, 3, 3)
         opad = self.pad[jrow] * scale_j  # (n, M, H, 2)
-        per_frame = np.full((n, w, h), np.inf)
+        per_frame = np.full((n, w, span), np.inf)
         # Whole-plan boxes first: a candidate and a plan whose boxes (grown by the pads) keep
         # apart cannot meet, and most pairs are such in a tank of a few dozen fish.
         margin = np.zeros(n) if margin is None else margin
@@ -251,13 +258,16 @@ class Avoidance:
                 exact = segment_distance(c[ar, wr, t, p], c[ar, wr, t, p + 1], o[ar, br, t, q],
                                          o[ar, br, t, q + 1])
                 gap[close] = exact - cpad[ar, wr, t, p] - opad[ar, br, t, q]
-            gap = np.where(both, gap.min(axis=(2, 3)), np.inf)  # (P, H)
+            # The least of the four capsule pairs, elementwise (short axes reduce slowly).
+            least = np.minimum(np.minimum(gap[..., 0, 0], gap[..., 0, 1]),
+                               np.minimum(gap[..., 1, 0], gap[..., 1, 1]))
+            gap = np.where(both, least, np.inf)  # (P, H)
             # nonzero lists the pairs in (chooser, candidate) order: reduce each run at once.
             pair = a * w + wc
             run = np.flatnonzero(np.r_[True, pair[1:] != pair[:-1]])
-            per_frame.reshape(n * w, h)[pair[run]] = np.minimum.reduceat(gap, run, axis=0)
+            per_frame.reshape(n * w, span)[pair[run], :h] = np.minimum.reduceat(gap, run, axis=0)
         if give is not None:
-            per_frame += give[:, None, None] * (1 + m)
+            per_frame += give[:, None, None] * np.arange(1, span + 1)
         least = per_frame.min(axis=2, initial=np.inf)
         depth = np.minimum(per_frame, 0.0).sum(axis=2)
         score = np.where(least >= 0, least, depth)
@@ -275,10 +285,17 @@ def bounding_spheres(points: np.ndarray, pad: np.ndarray):
 def capsule_box(points: np.ndarray, pad: np.ndarray, valid: np.ndarray):
     """Lower and upper corners (..., 3) of capsule ends ``points`` (..., H, 3, 3) grown by
     their pads (..., H, 2) over the frames where ``valid`` (..., H); empty boxes where none."""
-    grow = pad.max(axis=-1)[..., None, None]
-    mask = valid[..., None, None]
-    lo = np.where(mask, points - grow, np.inf).min(axis=(-3, -2))
-    hi = np.where(mask, points + grow, -np.inf).max(axis=(-3, -2))
+    # Each frame's three points are reduced first, elementwise (numpy reduces an axis of
+    # three slowly), so a third of the data is masked and reduced over the frames; rounding is
+    # monotonic, so min(p) - g is min(p - g) to the last bit.
+    grow = np.maximum(pad[..., 0], pad[..., 1])[..., None]  # (..., H, 1)
+    mask = valid[..., None]
+    lo = np.minimum(np.minimum(points[..., 0, :], points[..., 1, :]), points[..., 2, :])
+    hi = np.maximum(np.maximum(points[..., 0, :], points[..., 1, :]), points[..., 2, :])
+    lo -= grow
+    hi += grow
+    lo = np.where(mask, lo, np.inf).min(axis=-2)
+    hi = np.where(mask, hi, -np.inf).max(axis=-2)
     return lo, hi
 
 
