@@ -773,17 +773,21 @@ class Scheduler:
         # the first allowed draw is each one with probability proportional to its weight. The
         # key's uniform is the draw's fractional part, independent of which move it picked.
         key = np.where(ok, (scaled - draw) ** self.acceptance[moves], -1.0)
-        order = np.argsort(-key, axis=1, kind="stable")
-        moves = np.take_along_axis(moves, order, axis=1)
-        ok = np.take_along_axis(ok, order, axis=1)
-        chosen = moves[:, 0].copy()
-        if self.avoidance is not None:
+        if self.avoidance is not None and self._clearance_due():
+            order = np.argsort(-key, axis=1, kind="stable")
+            moves = np.take_along_axis(moves, order, axis=1)
+            ok = np.take_along_axis(ok, order, axis=1)
+            chosen = moves[:, 0].copy()
             has = np.flatnonzero(ok[:, 0])
             if len(has):
                 # In that order, the first clear allowed one is again weighted over the clear
                 # allowed draws.
                 chosen[has] = self._clearest(fish[has], np.where(ok[has], moves[has], -1),
                                              state[has])
+        else:
+            # No clearance test now: only the first in that order is needed (argmax takes the
+            # first of equal keys, as the stable sort does).
+            chosen = moves[np.arange(len(fish)), key.argmax(axis=1)]
         rest = np.flatnonzero(~ok.any(axis=1))
         if len(rest):
             chosen[rest] = self._choose_any(fish[rest], state[rest])
@@ -817,14 +821,19 @@ class Scheduler:
         if len(few):
             keys[few] = self._uniform(fish[few], width)
         keys = np.where(ok, keys, -1.0)
-        order = np.argsort(-keys, axis=1, kind="stable")
-        ranked = np.take_along_axis(np.where(ok, options, -1), order, axis=1)
-        chosen = ranked[:, 0].copy()
-        has = np.flatnonzero(ranked[:, 0] >= 0)
-        if self.avoidance is not None and len(has):
-            # The allowed options in that order: the first clear one is again uniform over them.
-            chosen[has] = self._clearest(fish[has], ranked[has])
-        stuck = np.flatnonzero(ranked[:, 0] < 0)
+        allowed = np.where(ok, options, -1)
+        if self.avoidance is not None and self._clearance_due():
+            order = np.argsort(-keys, axis=1, kind="stable")
+            ranked = np.take_along_axis(allowed, order, axis=1)
+            chosen = ranked[:, 0].copy()
+            has = np.flatnonzero(chosen >= 0)
+            if len(has):
+                # The allowed options in that order: the first clear one is again uniform
+                # over them.
+                chosen[has] = self._clearest(fish[has], ranked[has])
+        else:
+            chosen = allowed[np.arange(len(fish)), keys.argmax(axis=1)]  # as in _choose_random
+        stuck = np.flatnonzero(chosen < 0)
         if len(stuck):
             chosen[stuck] = self._fallback(fish[stuck], state[stuck], options[stuck])
         return chosen
