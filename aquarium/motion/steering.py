@@ -101,7 +101,7 @@ class Steering:
     ----------
     rule : the tank rule. arrive_radius : m. planner : one of PLANNERS.
     track : (C, L, 3) local G of every core segment frame, padded with the last frame.
-    track_ry : (C, L) local heading per frame; valid : (C, L) bool, real frames.
+    track_ry : (C, L) local heading per frame, padded likewise.
     """
 
     def __init__(self, rule: TankRule, arrive_radius: float, planner: str):
@@ -116,7 +116,6 @@ class Steering:
         rows = db.offset[:, None] + frame
         self.track = db.poses[rows][..., POSITION]
         self.track_ry = db.poses[rows][..., RY]
-        self.valid = np.arange(width)[None, :] < db.length[:, None]
         # Typical speed (m per frame at library scale) and turn rate (rad per frame).
         steps = np.linalg.norm(np.diff(db.poses[:, POSITION], axis=0), axis=1)
         self.step = float(np.median(steps[steps > 0]))
@@ -143,24 +142,23 @@ class Steering:
 
     # -------------------------------------------------------------------------------------
 
-    def _evaluate(self, target, scale, start, heading, move, elapsed):
-        """Distances, times and arrivals along moves (n,) placed at start states (n, 3), (n,)
-        of fish with targets (n, 3) and scales (n,): d (n, L) to the target, frame times t
-        (n, L), valid (n, L), arrived (n,), first arrival frame (n,) (-1 if none), heading per
-        frame (n, L), to_target (n, L, 3)."""
-        segment = move_segment(move)
-        local = self.track[segment]
-        local[..., 1] *= move_flip(move)[:, None]  # fancy indexing made a copy
-        cos, sin = np.cos(heading)[:, None], np.sin(heading)[:, None]
-        g = start[:, None, :] + scale[:, None, None] * rotate_y(local, cos, sin)
-        to_target = target[:, None, :] - g
-        d = np.sqrt(np.einsum("nli,nli->nl", to_target, to_target))  # (n, L)
-        t = elapsed[:, None] + np.arange(g.shape[1])[None, :]
-        valid = self.valid[segment]
-        inside = (d <= self.arrive_radius) & valid
+    def _arrivals(self, target, scale, start, heading, move):
+        """Where moves (n,) placed at start states (G (n, 3) m, heading (n,) rad) of fish with
+        targets (n, 3) m and scales (n,) come nearest their targets: the squared distances
+        (n, L) from G to the target in each move's local frame at library scale (m², to be
+        scaled by scale²; frames past a segment's end repeat its last), whether the move
+        arrives (n,), within the arrival radius, and its first arriving frame (n,) (-1 if none).
+
+        The target is moved into each move's local frame, one point per move, where moving the
+        move's L frames out to the world cost L rotations."""
+        cos, sin = np.cos(heading), np.sin(heading)
+        local_target = rotate_y((target - start) / scale[:, None], cos, -sin)  # R(-heading)
+        local_target[:, 1] *= move_flip(move)  # a mirrored move's frames are F p
+        to_target = local_target[:, None, :] - self.track[move_segment(move)]
+        d2 = np.einsum("nli,nli->nl", to_target, to_target)
+        inside = d2 <= (self.arrive_radius / scale[:, None]) ** 2
         arrived = inside.any(axis=1)
-        first = np.where(arrived, inside.argmax(axis=1), -1)
-        return d, t, valid, arrived, first, heading[:, None] + self.track_ry[segment], to_target
+        return d2, arrived, np.where(arrived, inside.argmax(axis=1), -1)
 
     def _greedy(self, req: PlanRequest) -> Plan:
         return self._one_segment(req, along=False)
@@ -177,15 +175,16 @@ class Steering:
         n, width = options.shape
         rows = np.repeat(np.arange(n), width)
         move = np.where(options >= 0, options, 0).reshape(-1)
-        d, t, valid, arrived, first, _, _ = self._evaluate(
-            req.target[rows], req.scale[rows], req.start[rows], req.heading[rows], move,
-            np.zeros(len(rows)),
-        )
+        target, scale = req.target[rows], req.scale[rows]
         if not along:
-            end = valid.sum(axis=1) - 1  # the last real frame
-            score = d[np.arange(len(d)), end].reshape(n, width)
+            end, _ = end_state(self.rule.database, req.start[rows], req.heading[rows], move,
+                               scale)
+            off = target - end
+            score = np.sqrt(np.einsum("ni,ni->n", off, off)).reshape(n, width)
             return Plan(options, np.where(ok, score, np.inf))
-        closest = np.where(valid, d, np.inf).min(axis=1)
+        d2, arrived, first = self._arrivals(target, scale, req.start[rows], req.heading[rows],
+                                            move)
+        closest = scale * np.sqrt(d2.min(axis=1))  # padding repeats a segment's last frame
         # Arriving beats not arriving, and earlier arrival beats later.
         score = np.where(arrived, -1e9 + first, closest).reshape(n, width)
         return Plan(options, np.where(ok, score, np.inf))
@@ -218,13 +217,13 @@ class Steering:
             if not len(rows):
                 break
             end, end_heading = end_state(db, start[rows], heading[rows], seg, req.scale[f])
-            d, t, valid, arrived, first, ry, to_target = self._evaluate(
-                req.target[f], req.scale[f], start[rows], heading[rows], seg, elapsed[rows]
-            )
-            # Estimated arrival from the chain's end (padding repeats the last frame): how far
-            # it must still turn to face the target, swim ahead and climb.
-            last = to_target[:, -1]
-            bearing = np.abs(wrap_angle(np.arctan2(-last[:, 2], last[:, 0]) - ry[:, -1]))
+            _, arrived, first = self._arrivals(req.target[f], req.scale[f], start[rows],
+                                               heading[rows], seg)
+            # Estimated arrival from the chain's end: how far it must still turn to face the
+            # target, swim ahead and climb.
+            last = req.target[f] - end
+            end_ry = heading[rows] + self.track_ry[move_segment(seg), -1]
+            bearing = np.abs(wrap_angle(np.arctan2(-last[:, 2], last[:, 0]) - end_ry))
             end_t = elapsed[rows] + db.length[move_segment(seg)] - 1
             ahead = np.hypot(last[:, 0], last[:, 2]) / scale_step[f]
             climb = self.climb.frames(db.move_end_state(seg), last[:, 1] / req.scale[f])
