@@ -102,6 +102,7 @@ class Steering:
     rule : the tank rule. arrive_radius : m. planner : one of PLANNERS.
     track : (C, L, 3) local G of every core segment frame, padded with the last frame.
     track_ry : (C, L) local heading per frame, padded likewise.
+    track_centre : (C, 3), track_radius : (C,) a sphere (m, library scale) about each track.
     """
 
     def __init__(self, rule: TankRule, arrive_radius: float, planner: str):
@@ -116,6 +117,12 @@ class Steering:
         rows = db.offset[:, None] + frame
         self.track = db.poses[rows][..., POSITION]
         self.track_ry = db.poses[rows][..., RY]
+        # A sphere about each segment's track (its box's centre; the radius padded against
+        # rounding): a target farther than the radius plus the arrival radius is not reached.
+        lo, hi = self.track.min(axis=1), self.track.max(axis=1)
+        self.track_centre = (lo + hi) / 2
+        self.track_radius = np.linalg.norm(self.track - self.track_centre[:, None], axis=2).max(
+            axis=1) + 1e-9
         # Typical speed (m per frame at library scale) and turn rate (rad per frame).
         steps = np.linalg.norm(np.diff(db.poses[:, POSITION], axis=0), axis=1)
         self.step = float(np.median(steps[steps > 0]))
@@ -142,23 +149,44 @@ class Steering:
 
     # -------------------------------------------------------------------------------------
 
-    def _arrivals(self, target, scale, start, heading, move):
-        """Where moves (n,) placed at start states (G (n, 3) m, heading (n,) rad) of fish with
-        targets (n, 3) m and scales (n,) come nearest their targets: the squared distances
-        (n, L) from G to the target in each move's local frame at library scale (m², to be
-        scaled by scale²; frames past a segment's end repeat its last), whether the move
-        arrives (n,), within the arrival radius, and its first arriving frame (n,) (-1 if none).
-
-        The target is moved into each move's local frame, one point per move, where moving the
-        move's L frames out to the world cost L rotations."""
+    def _local_targets(self, target, scale, start, heading, move):
+        """(n, 3) the targets (n, 3) m of moves (n,) placed at start states (G (n, 3) m, heading
+        (n,) rad) of fish of scales (n,), in each move's local frame at library scale: one
+        point per move moved in, where moving the move's L frames out to the world cost L."""
         cos, sin = np.cos(heading), np.sin(heading)
-        local_target = rotate_y((target - start) / scale[:, None], cos, -sin)  # R(-heading)
-        local_target[:, 1] *= move_flip(move)  # a mirrored move's frames are F p
+        local = rotate_y((target - start) / scale[:, None], cos, -sin)  # R(-heading)
+        local[:, 1] *= move_flip(move)  # a mirrored move's frames are F p
+        return local
+
+    def _squared_distances(self, local_target, move):
+        """(n, L) squared distances from each move's (n,) frames to its local target (n, 3)
+        (library scale; frames past a segment's end repeat its last)."""
         to_target = local_target[:, None, :] - self.track[move_segment(move)]
-        d2 = np.einsum("nli,nli->nl", to_target, to_target)
+        return np.einsum("nli,nli->nl", to_target, to_target)
+
+    def _first_inside(self, d2, scale):
+        """Whether each move arrives (n,), some frame within the arrival radius of its target,
+        and the first such frame (n,) (-1 if none), from squared distances (n, L)."""
         inside = d2 <= (self.arrive_radius / scale[:, None]) ** 2
         arrived = inside.any(axis=1)
-        return d2, arrived, np.where(arrived, inside.argmax(axis=1), -1)
+        return arrived, np.where(arrived, inside.argmax(axis=1), -1)
+
+    def _arrivals(self, target, scale, start, heading, move):
+        """Whether moves (n,) arrive and their first arriving frames (n,) (see _first_inside),
+        for targets (n, 3) m, scales (n,) and start states (n, 3), (n,). Only moves whose
+        track's bounding sphere comes within the radius of the target are tested frame by
+        frame: most candidates of a chain pass far from the point."""
+        local = self._local_targets(target, scale, start, heading, move)
+        segment = move_segment(move)
+        off = local - self.track_centre[segment]
+        reach = self.track_radius[segment] + self.arrive_radius / scale
+        near = np.flatnonzero(np.einsum("ni,ni->n", off, off) <= reach * reach)
+        arrived = np.zeros(len(move), dtype=bool)
+        first = np.full(len(move), -1)
+        if len(near):
+            arrived[near], first[near] = self._first_inside(
+                self._squared_distances(local[near], move[near]), scale[near])
+        return arrived, first
 
     def _greedy(self, req: PlanRequest) -> Plan:
         return self._one_segment(req, along=False)
@@ -182,8 +210,9 @@ class Steering:
             off = target - end
             score = np.sqrt(np.einsum("ni,ni->n", off, off)).reshape(n, width)
             return Plan(options, np.where(ok, score, np.inf))
-        d2, arrived, first = self._arrivals(target, scale, req.start[rows], req.heading[rows],
-                                            move)
+        d2 = self._squared_distances(
+            self._local_targets(target, scale, req.start[rows], req.heading[rows], move), move)
+        arrived, first = self._first_inside(d2, scale)
         closest = scale * np.sqrt(d2.min(axis=1))  # padding repeats a segment's last frame
         # Arriving beats not arriving, and earlier arrival beats later.
         score = np.where(arrived, -1e9 + first, closest).reshape(n, width)
@@ -217,8 +246,8 @@ class Steering:
             if not len(rows):
                 break
             end, end_heading = end_state(db, start[rows], heading[rows], seg, req.scale[f])
-            _, arrived, first = self._arrivals(req.target[f], req.scale[f], start[rows],
-                                               heading[rows], seg)
+            arrived, first = self._arrivals(req.target[f], req.scale[f], start[rows],
+                                            heading[rows], seg)
             # Estimated arrival from the chain's end: how far it must still turn to face the
             # target, swim ahead and climb.
             last = req.target[f] - end
