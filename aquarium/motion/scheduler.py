@@ -63,7 +63,14 @@ from aquarium.motion.scheduler_tank import (
     move_table,
     sector_bounds,
 )
-from aquarium.motion.steering import STALL_FRAMES, PlanRequest, Steering
+from aquarium.motion.steering import (
+    LOOKAHEAD_DEPTH,
+    STALL_FRAMES,
+    Plan,
+    PlanRequest,
+    Search,
+    Steering,
+)
 from aquarium.pose import GX, GY, GZ, POSITION, RY, RZ, rotate_y
 from aquarium.tank import DEFAULT_TANK, Tank
 
@@ -93,6 +100,11 @@ BLOCKED_OPTIONS = 24
 # A free fish prefers moves that keep this much more than clear of the others (body lengths):
 # a move that only just clears leaves the next fish to choose no room.
 COMFORT_BL = 0.1
+# A seeking fish's search run ahead (Scheduler._plan_ahead) still serves its segment end when
+# pushes have moved that end by at most this many arrival radii: the plan then aims within a
+# fifth of the radius of the point. A push moves it up to ~0.8 mm a frame (6 fish, one
+# seeking, full scene's box), so an exact match would start the search again every frame.
+AHEAD_DRIFT = 0.2
 # At most this many choosers a frame are tested for clearance, and this many of them, blocked,
 # take the clearest of their candidates (and, only in tanks of at most ALL_PAIRS_MAX fish,
 # test more moves): in crowds of thousands, denser than bodies can keep apart, avoidance thins
@@ -280,6 +292,18 @@ class Scheduler:
     # public state
 
     @property
+    def steering(self) -> Steering:
+        """The planner seeking fish plan with; a new one drops the searches run ahead."""
+        return self._steering
+
+    @steering.setter
+    def steering(self, steering: Steering) -> None:
+        self._steering = steering
+        # Each seeking fish's search for its next segment end, run ahead a step a frame, by its
+        # stream key: (the request's key row, the search); see _plan_ahead.
+        self._searches: dict[int, tuple[np.ndarray, Search]] = {}
+
+    @property
     def n_fish(self) -> int:
         return len(self.segment)
 
@@ -443,6 +467,7 @@ class Scheduler:
         if self.response is not None:
             self._apply_pushes()
         self._check_arrivals()
+        self._plan_ahead()
         return self._poses
 
     @property
@@ -603,10 +628,82 @@ class Scheduler:
             upper=self.upper[fish], stalled=self.frame_index - q.since[fish] > STALL_FRAMES,
         )
 
+    def _request_ahead(self, fish: np.ndarray) -> PlanRequest:
+        """The request :meth:`plan_request` will make for ``fish`` (n,) at their segment ends,
+        as it stands now: the next placement and the state the current move ends in."""
+        q = self.queues
+        frames_left = self._end_row[fish] - self._row[fish]
+        # The segment end is chosen in the step frames_left on, before that step counts.
+        when = self.frame_index + frames_left - 1
+        return PlanRequest(
+            start=self.next_origin[fish], heading=self.next_heading[fish],
+            state=self.database.move_end_state(self._moves_of(fish)), target=q.targets[fish],
+            scale=self.scale[fish], lower=self.lower[fish], upper=self.upper[fish],
+            stalled=when - q.since[fish] > STALL_FRAMES,
+        )
+
+    def _plan_ahead(self) -> None:
+        """One step of each seeking fish's search for its next segment end. That end's start
+        state is known once the segment is placed, so the look-ahead's levels run one a frame
+        over the segment instead of all in the step where it ends (a hitch of 10-30 ms a fish
+        in the window). A search starts again whenever its request changes in more than
+        where it starts (the fish reached its point, its box changed), and when pushes have
+        moved that start by more than ``AHEAD_DRIFT`` arrival radii (see :meth:`_plans`)."""
+        seeking = np.flatnonzero(self.queues.seeking)
+        searches = {}
+        if len(seeking):
+            request = self._request_ahead(seeking)
+            keys = _request_keys(request)
+            # A search is begun only as many steps before the end as it takes (its levels and
+            # the step that returns the plan): begun earlier, it would more often be begun
+            # again (pushes, arrivals) for nothing.
+            late = self._end_row[seeking] - self._row[seeking] <= LOOKAHEAD_DEPTH + 1
+            for row, f in enumerate(seeking):
+                held = self._searches.get(int(self._keys[f]))
+                if held is None or not self._still_holds(held[0], keys[row]):
+                    if not late[row]:
+                        continue
+                    held = (keys[row], self.steering.search(request.rows(np.array([row]))))
+                held[1].step()
+                searches[int(self._keys[f])] = held
+        self._searches = searches
+
+    def _still_holds(self, made: np.ndarray, key: np.ndarray) -> bool:
+        """Whether a search made for the request key row ``made`` (16,) serves ``key`` (16,):
+        the same but for a start moved by at most ``AHEAD_DRIFT`` arrival radii."""
+        drift = made[:3] - key[:3]
+        return bool(np.array_equal(made[3:], key[3:]) and drift @ drift
+                    <= (AHEAD_DRIFT * self.queues.arrive_radius) ** 2)
+
+    def _plans(self, fish: np.ndarray, request: PlanRequest) -> Plan:
+        """The plans for ``request`` of seeking ``fish`` (n,) at their segment ends: a search
+        run ahead where it still holds, the others planned now. Planning from a start moved
+        by d is planning for a target moved by -d (a fifth of the arrival radius at most);
+        the moves of a search run ahead are tested against the tank rule again at the true
+        start, so every move the plan offers is allowed there."""
+        keys = _request_keys(request)
+        found = [None] * len(fish)
+        for row, f in enumerate(fish):
+            held = self._searches.pop(int(self._keys[f]), None)
+            if held is not None and self._still_holds(held[0], keys[row]):
+                found[row] = held[1].result()
+        now = np.array([row for row, plan in enumerate(found) if plan is None], dtype=np.int64)
+        if len(now) == len(fish):
+            return self.steering.plan(request)
+        if len(now):
+            fresh = self.steering.plan(request.rows(now))
+            for i, row in enumerate(now):
+                found[row] = Plan(fresh.moves[i : i + 1], fresh.score[i : i + 1])
+        moves = np.concatenate([p.moves for p in found])
+        score = np.concatenate([p.score for p in found])
+        r = request
+        ok = self.rule.allowed(r.lower, r.upper, r.scale, r.start, r.heading, moves)
+        return Plan(moves, np.where(ok, score, np.inf))
+
     def _choose_steered(self, fish: np.ndarray, state: np.ndarray) -> np.ndarray:
         """The planner's best candidate (n,) for seeking ``fish`` (n,); fish with no candidate
         the tank rule's table allows take :meth:`_escape`'s move."""
-        plan = self.steering.plan(self.plan_request(fish, state))
+        plan = self._plans(fish, self.plan_request(fish, state))
         n = len(fish)
         best = plan.score.argmin(axis=1)
         chosen = plan.moves[np.arange(n), best]
@@ -922,3 +1019,11 @@ class Scheduler:
             "no segment of the library fits inside the tank from the start position "
             f"(fish {int(fish[pending[0]])}); use a larger tank, smaller fish or another start"
         )
+
+
+def _request_keys(request: PlanRequest) -> np.ndarray:
+    """(n, 16) float64: a row per fish of ``request``, equal exactly where two requests' rows
+    are (start, heading, state, target, scale, box, stalled)."""
+    r = request
+    return np.column_stack([r.start, r.heading, r.state, r.target, r.scale, r.lower, r.upper,
+                            r.stalled])

@@ -94,6 +94,35 @@ class Plan:
     score: np.ndarray
 
 
+class Search:
+    """A plan being found: ``levels`` is a generator that yields after each step of the work
+    and returns the :class:`Plan`."""
+
+    def __init__(self, levels):
+        self._levels = levels
+        self._plan: Plan | None = None
+
+    def step(self) -> None:
+        """Run the next step of the search (nothing once it is done)."""
+        if self._plan is None:
+            try:
+                next(self._levels)
+            except StopIteration as done:
+                self._plan = done.value
+
+    def result(self) -> Plan:
+        """The plan, running whatever of the search is left."""
+        while self._plan is None:
+            self.step()
+        return self._plan
+
+
+def _at_once(find):
+    """``find()`` (returning a Plan) as a search of one step."""
+    yield from ()
+    return find()
+
+
 class Steering:
     """The planners over one segment database.
 
@@ -129,6 +158,14 @@ class Steering:
         self.turn_rate = float(np.max(np.abs(db.end_heading) / (db.length - 1)))
         # Climbing is much slower than swimming ahead, and fastest in the steep pitch classes.
         self.climb = ClimbTable(db)
+
+    def search(self, request: PlanRequest) -> Search:
+        """The plan of :meth:`plan` for ``request`` as a search to run a level at a time: the
+        look-ahead's levels one per :meth:`Search.step`, any other planner all at once in
+        :meth:`Search.result`. The plan is the same however it is run."""
+        if self.planner == "lookahead" and not request.stalled.any():
+            return Search(self._lookahead_levels(request))
+        return Search(_at_once(lambda: self.plan(request)))
 
     def plan(self, request: PlanRequest) -> Plan:
         """Candidate first moves and scores for the fish of ``request``."""
@@ -219,6 +256,11 @@ class Steering:
         return Plan(options, np.where(ok, score, np.inf))
 
     def _lookahead(self, req: PlanRequest) -> Plan:
+        return Search(self._lookahead_levels(req)).result()
+
+    def _lookahead_levels(self, req: PlanRequest):
+        """The look-ahead as a generator: it yields after each level of the beam search and
+        returns the Plan (see :class:`Search`)."""
         rule = self.rule
         db = rule.database
         scale_step = self.step * req.scale
@@ -283,4 +325,5 @@ class Steering:
             start, heading = end[order], end_heading[order]
             states = db.move_end_state(seg[order])
             elapsed = elapsed[rows[order]] + db.length[move_segment(seg[order])] - 1
+            yield
         return Plan(options, np.where(ok, best, np.inf))
