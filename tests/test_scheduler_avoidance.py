@@ -142,34 +142,44 @@ def test_fish_start_clear_of_each_other():
         assert len(overlapping_pairs(s.poses, s.body_length)) == 0, seed
 
 
+def _blocked_and_clear(s, f):
+    """A move of fish ``f`` that its neighbours' plans block and one they leave clear with
+    room (its clearance against them, found as the scheduler finds it), or None."""
+    from aquarium.motion.scheduler import COMFORT_BL
+
+    fish, moves = np.array([f]), np.arange(2 * s.database.n_segments)
+    where = s.placements()
+    near = s.avoidance.neighbours(fish, where, s.poses[:, :3], s.frame_index,
+                                  s.database.max_step)
+    comfort = COMFORT_BL * s.body_length[fish]
+    gap = s.avoidance.clearance(s.origin[fish], s.cos[fish], s.sin[fish], s.scale[fish],
+                                moves[None], near, where, comfort)[0]
+    if not (np.any(gap < comfort) and np.any(gap >= comfort)):
+        return None
+    return moves[gap < comfort][0], moves[gap >= comfort][0]
+
+
 def test_a_blocked_chooser_in_a_crowd_takes_its_clear_candidate():
     # Beyond ALL_PAIRS_MAX fish, choosers are tested on a budget and a blocked one searches no
     # further moves, but of the candidates it has it takes the first that keeps clear with room
     # (before, a crowd's test was computed and its answer dropped).
     from aquarium.motion.avoidance import ALL_PAIRS_MAX
-    from aquarium.motion.scheduler import COMFORT_BL, CROWD_EVERY
+    from aquarium.motion.scheduler import CROWD_EVERY
 
     k = ALL_PAIRS_MAX + 20
     s = Scheduler(default_graph(), k, seed=4, body_length=0.2, response=False)
-    moves = np.arange(2 * s.database.n_segments)
     checked = 0
     for _ in range(120):
         s.advance()
         if s.frame_index % CROWD_EVERY:
             continue
         for f in np.flatnonzero(s.frame == 1)[:3]:
-            fish = np.array([f])
-            where = s.placements()
-            near = s.avoidance.neighbours(fish, where, s.poses[:, :3], s.frame_index,
-                                          s.database.max_step)
-            comfort = COMFORT_BL * s.body_length[fish]
-            gap = s.avoidance.clearance(s.origin[fish], s.cos[fish], s.sin[fish],
-                                        s.scale[fish], moves[None], near, where, comfort)[0]
-            if not (np.any(gap < comfort) and np.any(gap >= comfort)):
+            found = _blocked_and_clear(s, f)
+            if found is None:
                 continue
-            blocked, clear = moves[gap < comfort][0], moves[gap >= comfort][0]
+            blocked, clear = found
             s._crowd_tested = -1
-            chosen = s._clearest(fish, np.array([[blocked, clear]]))
+            chosen = s._clearest(np.array([f]), np.array([[blocked, clear]]))
             assert chosen[0] == clear
             checked += 1
     assert checked >= 3
@@ -181,25 +191,15 @@ def test_a_crowd_tests_a_budget_of_its_choosers_when_more_choose_at_once():
     # take a clear candidate (before, the budgeted share was handed to the crowd's once-a-frame
     # gate again, which had just closed, so no chooser in such a frame was ever tested).
     from aquarium.motion.avoidance import ALL_PAIRS_MAX
-    from aquarium.motion.scheduler import BLOCKED_BUDGET, CHOOSER_BUDGET, COMFORT_BL, CROWD_EVERY
+    from aquarium.motion.scheduler import BLOCKED_BUDGET, CHOOSER_BUDGET, CROWD_EVERY
 
     s = Scheduler(default_graph(), ALL_PAIRS_MAX + 60, seed=4, body_length=0.2, response=False)
-    moves = np.arange(2 * s.database.n_segments)
     for _ in range(300):
         s.advance()
         if s.frame_index % CROWD_EVERY:
             continue
-        pairs = []
-        for f in range(s.n_fish):
-            fish = np.array([f])
-            where = s.placements()
-            near = s.avoidance.neighbours(fish, where, s.poses[:, :3], s.frame_index,
-                                          s.database.max_step)
-            comfort = COMFORT_BL * s.body_length[fish]
-            gap = s.avoidance.clearance(s.origin[fish], s.cos[fish], s.sin[fish],
-                                        s.scale[fish], moves[None], near, where, comfort)[0]
-            if np.any(gap < comfort) and np.any(gap >= comfort):
-                pairs.append((f, moves[gap < comfort][0], moves[gap >= comfort][0]))
+        pairs = [(f, *found) for f in range(s.n_fish)
+                 if (found := _blocked_and_clear(s, f)) is not None]
         if len(pairs) > CHOOSER_BUDGET:
             break
     else:
