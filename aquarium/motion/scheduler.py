@@ -300,8 +300,9 @@ class Scheduler:
     def steering(self, steering: Steering) -> None:
         self._steering = steering
         # Each seeking fish's search for its next segment end, run ahead a step a frame, by its
-        # stream key: (the request's key row, the search); see _plan_ahead.
-        self._searches: dict[int, tuple[np.ndarray, Search]] = {}
+        # stream key: (the request's key row, the search, the fish's row in it); see
+        # _plan_ahead.
+        self._searches: dict[int, tuple[np.ndarray, Search, int]] = {}
 
     @property
     def n_fish(self) -> int:
@@ -658,14 +659,21 @@ class Scheduler:
             # the step that returns the plan): begun earlier, it would more often be begun
             # again (pushes, arrivals) for nothing.
             late = self._end_row[seeking] - self._row[seeking] <= LOOKAHEAD_DEPTH + 1
+            begin = []
             for row, f in enumerate(seeking):
                 held = self._searches.get(int(self._keys[f]))
-                if held is None or not self._still_holds(held[0], keys[row]):
-                    if not late[row]:
-                        continue
-                    held = (keys[row], self.steering.search(request.rows(np.array([row]))))
-                held[1].step()
-                searches[int(self._keys[f])] = held
+                if held is not None and self._still_holds(held[0], keys[row]):
+                    searches[int(self._keys[f])] = held
+                elif late[row]:
+                    begin.append(row)
+            # The fish beginning now share one search (a row each), as fish whose segments end
+            # together share one plan.
+            if begin:
+                search = self.steering.search(request.rows(np.array(begin)))
+                for i, row in enumerate(begin):
+                    searches[int(self._keys[seeking[row]])] = (keys[row], search, i)
+        for search in {id(held[1]): held[1] for held in searches.values()}.values():
+            search.step()
         self._searches = searches
 
     def _still_holds(self, made: np.ndarray, key: np.ndarray) -> bool:
@@ -683,10 +691,14 @@ class Scheduler:
         start, so every move the plan offers is allowed there."""
         keys = _request_keys(request)
         found = [None] * len(fish)
+        moved = []  # rows whose search began from a start pushed since
         for row, f in enumerate(fish):
             held = self._searches.pop(int(self._keys[f]), None)
             if held is not None and self._still_holds(held[0], keys[row]):
-                found[row] = held[1].result()
+                plan, i = held[1].result(), held[2]
+                found[row] = Plan(plan.moves[i : i + 1], plan.score[i : i + 1])
+                if not np.array_equal(held[0][:3], keys[row, :3]):
+                    moved.append(row)
         now = np.array([row for row, plan in enumerate(found) if plan is None], dtype=np.int64)
         if len(now) == len(fish):
             return self.steering.plan(request)
@@ -696,9 +708,11 @@ class Scheduler:
                 found[row] = Plan(fresh.moves[i : i + 1], fresh.score[i : i + 1])
         moves = np.concatenate([p.moves for p in found])
         score = np.concatenate([p.score for p in found])
-        r = request
-        ok = self.rule.allowed(r.lower, r.upper, r.scale, r.start, r.heading, moves)
-        return Plan(moves, np.where(ok, score, np.inf))
+        if moved:
+            r = request.rows(np.array(moved))
+            ok = self.rule.allowed(r.lower, r.upper, r.scale, r.start, r.heading, moves[moved])
+            score[moved] = np.where(ok, score[moved], np.inf)
+        return Plan(moves, score)
 
     def _choose_steered(self, fish: np.ndarray, state: np.ndarray) -> np.ndarray:
         """The planner's best candidate (n,) for seeking ``fish`` (n,); fish with no candidate
