@@ -622,25 +622,27 @@ class Scheduler:
 
     def plan_request(self, fish: np.ndarray, state: np.ndarray) -> PlanRequest:
         """The planner's view of seeking ``fish`` (n,) at their segment ends in ``state``."""
-        q = self.queues
-        return PlanRequest(
-            start=self.origin[fish], heading=self.heading[fish], state=state,
-            target=q.targets[fish], scale=self.scale[fish], lower=self.lower[fish],
-            upper=self.upper[fish], stalled=self.frame_index - q.since[fish] > STALL_FRAMES,
-        )
+        return self._request(fish, self.origin[fish], self.heading[fish], state,
+                             self.frame_index)
 
     def _request_ahead(self, fish: np.ndarray) -> PlanRequest:
         """The request :meth:`plan_request` will make for ``fish`` (n,) at their segment ends,
         as it stands now: the next placement and the state the current move ends in."""
-        q = self.queues
-        frames_left = self._end_row[fish] - self._row[fish]
         # The segment end is chosen in the step frames_left on, before that step counts.
-        when = self.frame_index + frames_left - 1
+        frames_left = self._end_row[fish] - self._row[fish]
+        return self._request(fish, self.next_origin[fish], self.next_heading[fish],
+                             self.database.move_end_state(self._moves_of(fish)),
+                             self.frame_index + frames_left - 1)
+
+    def _request(self, fish: np.ndarray, start: np.ndarray, heading: np.ndarray,
+                 state: np.ndarray, frame: np.ndarray | int) -> PlanRequest:
+        """The request of ``fish`` (n,) choosing at frame index ``frame`` from G ``start``
+        (n, 3) m, ``heading`` (n,) rad, joint ``state`` (n,)."""
+        q = self.queues
         return PlanRequest(
-            start=self.next_origin[fish], heading=self.next_heading[fish],
-            state=self.database.move_end_state(self._moves_of(fish)), target=q.targets[fish],
+            start=start, heading=heading, state=state, target=q.targets[fish],
             scale=self.scale[fish], lower=self.lower[fish], upper=self.upper[fish],
-            stalled=when - q.since[fish] > STALL_FRAMES,
+            stalled=frame - q.since[fish] > STALL_FRAMES,
         )
 
     def _plan_ahead(self) -> None:
