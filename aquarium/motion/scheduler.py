@@ -656,7 +656,7 @@ class Scheduler:
         searches = {}
         if len(seeking):
             request = self._request_ahead(seeking)
-            keys = _request_keys(request)
+            keys = request.keys()
             # A search is begun only as many steps before the end as it takes (its levels and
             # the step that returns the plan): begun earlier, it would more often be begun
             # again (pushes, arrivals) for nothing.
@@ -691,7 +691,7 @@ class Scheduler:
         by d is planning for a target moved by -d (a fifth of the arrival radius at most);
         the moves of a search run ahead are tested against the tank rule again at the true
         start, so every move the plan offers is allowed there."""
-        keys = _request_keys(request)
+        keys = request.keys()
         found = [None] * len(fish)
         moved = []  # rows whose search began from a start pushed since
         for row, f in enumerate(fish):
@@ -1035,11 +1035,3 @@ class Scheduler:
             "no segment of the library fits inside the tank from the start position "
             f"(fish {int(fish[pending[0]])}); use a larger tank, smaller fish or another start"
         )
-
-
-def _request_keys(request: PlanRequest) -> np.ndarray:
-    """(n, 16) float64: a row per fish of ``request``, equal exactly where two requests' rows
-    are (start, heading, state, target, scale, box, stalled)."""
-    r = request
-    return np.column_stack([r.start, r.heading, r.state, r.target, r.scale, r.lower, r.upper,
-                            r.stalled])

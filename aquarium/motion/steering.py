@@ -84,6 +84,11 @@ class PlanRequest:
         """The request restricted to ``index`` (its rows)."""
         return PlanRequest(**{k: getattr(self, k)[index] for k in self.__dataclass_fields__})
 
+    def keys(self) -> np.ndarray:
+        """(n, 16) float64: each fish's whole request as a row, its fields in order (start
+        first), so that two rows are equal exactly where the requests are."""
+        return np.column_stack([getattr(self, k) for k in self.__dataclass_fields__])
+
 
 @dataclass(frozen=True)
 class Plan:
