@@ -311,7 +311,9 @@ def _retested(before: np.ndarray, shift: np.ndarray, a: np.ndarray, b: np.ndarra
     shift changed, and the pairs ``short`` of their distance. Any other pair would be found
     as it was, parting nothing."""
     moved = np.any(shift != before, axis=1)
-    return np.union1d(np.flatnonzero(moved[a] | moved[b]), short)
+    retest = moved[a] | moved[b]
+    retest[short] = True
+    return np.flatnonzero(retest)
 
 
 def _limited(shift: np.ndarray, limit: np.ndarray) -> np.ndarray:
