@@ -35,7 +35,8 @@ def test_continuous_inside_tank_and_bin_rule(seed, size):
     db = s.database
     assert tank.contains(poses[..., :3]).all()
     steps = np.linalg.norm(np.diff(poses[..., :3], axis=0), axis=-1)
-    assert steps.max() <= db.max_step * 1.000001
+    # Pushes (off the glass, apart) move a pose at most their largest push more than a step.
+    assert steps.max() <= (db.max_step + s.response.largest_push(s.scale).max()) * 1.000001
     assert np.abs(wrap_angle(np.diff(poses[..., 3], axis=0))).max() < 0.2
     changed = seg[1:] != seg[:-1]
     # A new segment starts at its second frame: the shared pose is not repeated.

@@ -32,7 +32,8 @@ thousands, denser than bodies can keep apart, the response thins out with avoida
 costing more than the frame).
 
 The scheduler clamps each push to the swimmable box and keeps the guarantee of its tank rule
-(:meth:`aquarium.motion.scheduler.Scheduler._apply_pushes`).
+(:meth:`aquarium.motion.scheduler.Scheduler._apply_pushes`); before these pushes it takes
+bodies off the glass (:mod:`aquarium.motion.glass_push`).
 """
 
 from __future__ import annotations
@@ -60,6 +61,8 @@ CROWD_EVERY = 3
 CONTACT_SWEEPS = 3
 # Bodies in contact are pushed at most this many of the library's largest steps a frame.
 CONTACT_STEPS = 1.0
+# ... and bodies through the glass as many, before any of these pushes (glass_push.py).
+GLASS_STEPS = CONTACT_STEPS
 # ... and bodies (centrelines) still overlapping after that at most this many more.
 EXACT_STEPS = 1.0
 EXACT_SWEEPS = 3
@@ -100,7 +103,7 @@ class CollisionResponse:
         if not len(i):
             return none
         fish, back = np.unique(np.concatenate([i, j]), return_inverse=True)
-        caps, pads, valid = self._plans(where, fish)
+        caps, pads, valid = self.plans(where, fish)
         a, b = back[: len(i)], back[len(i):]
         # Plans' boxes first: most candidate pairs do not come near within the horizon.
         clear = CLEARANCE_BL * (body_length[i] + body_length[j]) / 2
@@ -136,7 +139,7 @@ class CollisionResponse:
         step = self.max_step * where.scale[fish]  # the library's largest step, per fish
         limit = np.where(contact, CONTACT_STEPS * step,
                          PUSH_BL_PER_S * body_length[fish] / self.fps)
-        shift = _limited(shift, limit)
+        shift = limited(shift, limit)
         least = most = None
         if bounds is not None:
             least, most = np.zeros((len(fish), 3)), np.zeros((len(fish), 3))
@@ -158,7 +161,7 @@ class CollisionResponse:
             part = deficit[still, None] * direction[still, 0]
             before = shift.copy()
             _part(shift, pa[still], pb[still], part, share_a[active][still])
-            shift = _limited(shift, limit)
+            shift = limited(shift, limit)
             if least is not None:
                 shift = np.clip(shift, least, most)
             active = _retested(before, shift, a, b, active[still])
@@ -233,7 +236,7 @@ class CollisionResponse:
             part = deficit[still, None] * unit[still]
             before = shift.copy()
             _part(shift, pa[still], pb[still], part, share_a[meet][still])
-            shift = _limited(shift, cap)
+            shift = limited(shift, cap)
             if least is not None:
                 shift = np.clip(shift, least, most)
             active = _retested(before, shift, a, b, meet[still])
@@ -241,11 +244,13 @@ class CollisionResponse:
 
     def largest_push(self, scale: np.ndarray) -> np.ndarray:
         """(n,) m: the most a fish of ``scale`` (n,) (body length over the library's) is pushed
-        in a frame, in contact; the anticipating nudge is smaller. A shown pose moves at most
-        this much more a frame than the library's own steps."""
-        return (CONTACT_STEPS + EXACT_STEPS + LAST_STEPS) * self.max_step * np.asarray(scale)
+        in a frame, in contact and off the glass (:mod:`aquarium.motion.glass_push`); the
+        anticipating nudges are smaller. A shown pose moves at most this much more a frame than
+        the library's own steps."""
+        steps = GLASS_STEPS + CONTACT_STEPS + EXACT_STEPS + LAST_STEPS
+        return steps * self.max_step * np.asarray(scale)
 
-    def _plans(self, where: Placements, fish: np.ndarray):
+    def plans(self, where: Placements, fish: np.ndarray):
         """Capsule ends (n, H, 3, 3), pads (n, H, 2) m and validity (n, H) of the planned frames
         of ``fish`` (n,) from the one shown now."""
         rows = where.row[fish, None] + np.arange(HORIZON)
@@ -316,7 +321,7 @@ def _retested(before: np.ndarray, shift: np.ndarray, a: np.ndarray, b: np.ndarra
     return np.flatnonzero(retest)
 
 
-def _limited(shift: np.ndarray, limit: np.ndarray) -> np.ndarray:
+def limited(shift: np.ndarray, limit: np.ndarray) -> np.ndarray:
     """``shift`` (n, 3) scaled down where longer than ``limit`` (n,)."""
     size = np.linalg.norm(shift, axis=1)
     return shift * np.minimum(1.0, limit / np.maximum(size, 1e-300))[:, None]

@@ -34,8 +34,10 @@ from aquarium.errors import AquariumError
 from aquarium.motion import fish_random
 from aquarium.motion.avoidance import ALL_PAIRS_MAX, Avoidance, Placements
 from aquarium.motion.avoidance import HORIZON as AVOID_HORIZON
+from aquarium.motion.collision_response import ALL_PAIRS_MAX as RESPONSE_ALL_PAIRS_MAX
 from aquarium.motion.collision_response import PUSH_BL_PER_S, CollisionResponse
 from aquarium.motion.control_points import ARRIVE_RADIUS_M, ControlQueues
+from aquarium.motion.glass_push import glass_pushes
 from aquarium.motion.graph import SegmentGraph, build_graph
 from aquarium.motion.keep_out import clear_of_boxes
 from aquarium.motion.library import SegmentLibrary
@@ -152,7 +154,9 @@ class Scheduler:
     keep_out : optional (m, 2, 3) boxes (lower, upper corner, m) of scenery; every fish's box
         is cleared of them with its wall margin (:mod:`aquarium.motion.keep_out`).
     response : fish that are, or are about to be, too close are pushed apart each frame
-        (:mod:`aquarium.motion.collision_response`); off, only their choices keep them apart.
+        (:mod:`aquarium.motion.collision_response`), and bodies through the glass pushed in
+        (:mod:`aquarium.motion.glass_push`); off, only their choices keep them apart and only
+        G is kept off the glass.
 
     Raises AquariumError when the start is outside the tank or no segment fits there, and when
     no short cycle of the library can circle inside the tank (no recovery orbit).
@@ -522,14 +526,28 @@ class Scheduler:
 
     def _apply_pushes(self) -> None:
         """Part fish that are, or are about to be, too close
-        (:mod:`aquarium.motion.collision_response`): each push moves the fish's current and
-        next placement together, and with them the pose shown this frame, within the bounds
-        of :meth:`_push_bounds`."""
+        (:mod:`aquarium.motion.collision_response`), after taking bodies off the glass
+        (:mod:`aquarium.motion.glass_push`, in tanks where the response tests all pairs): each
+        push moves the fish's current and next placement together, and with them the pose
+        shown this frame, within the bounds of :meth:`_push_bounds`."""
+        if self.n_fish <= RESPONSE_ALL_PAIRS_MAX:
+            everyone = np.arange(self.n_fish)
+            caps, _, valid = self.response.plans(self.placements(), everyone)
+            shift, through = glass_pushes(caps, valid, self.body_length,
+                                          self.database.max_step * self.scale, self.tank)
+            fish = np.flatnonzero(np.any(shift != 0, axis=1))
+            if len(fish):
+                least, most = self._push_bounds(fish, through[fish])
+                self._shift(fish, np.clip(shift[fish], least, most))
         fish, shift = self.response.pushes(self.placements(), self._poses[:, POSITION],
                                            self.body_length, self.frame_index,
                                            self._push_bounds, self._centrelines)
-        if not len(fish):
-            return
+        if len(fish):
+            self._shift(fish, shift)
+
+    def _shift(self, fish: np.ndarray, shift: np.ndarray) -> None:
+        """Move the placements (current and next) of ``fish`` (n,) and their shown poses by
+        ``shift`` (n, 3) m, out of the room their segment ends had."""
         self._end_slack_low[fish] += shift
         self._end_slack_high[fish] -= shift
         self.origin[fish] += shift
