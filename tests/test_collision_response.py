@@ -12,7 +12,7 @@ from aquarium.motion.body_clearance import HALF_WIDTH_BL, centreline_distance, o
 from aquarium.motion.collision_response import CLEARANCE_BL, PUSH_BL_PER_S
 from aquarium.motion.graph import build_graph
 from aquarium.motion.scheduler import Scheduler
-from aquarium.motion.synthetic_library import read_default_library
+from aquarium.motion.synthetic_library import read_default_library, swum_library
 from aquarium.pose import RY, wrap_angle
 
 LENGTH = 0.2
@@ -151,4 +151,14 @@ def test_a_fish_squeezed_between_two_others_works_its_way_out():
     # overlap in any frame.
     s = Scheduler(default_graph(), 30, seed=6, body_length=LENGTH)
     frames = np.array([s.advance().copy() for _ in range(1000)])
+    assert overlap_fraction(frames, s.body_length) == 0.0
+
+
+def test_a_third_fish_first_met_in_a_sweep_gives_way_too():
+    # The benchmarks' other library (a swimmer track of seed 7), 30 fish of 0.2 m, seed 6: at
+    # frame 704 a fish pushed off one neighbour is swept into a third that no first push had
+    # moved. That fish's bounds used to be found for the first pushes alone, so it was held
+    # where it was, and the squeeze left two pairs 2.5 mm into each other.
+    s = Scheduler(build_graph(swum_library(seed=7)), 30, seed=6, body_length=LENGTH)
+    frames = np.array([s.advance().copy() for _ in range(720)])
     assert overlap_fraction(frames, s.body_length) == 0.0

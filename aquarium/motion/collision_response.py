@@ -140,12 +140,8 @@ class CollisionResponse:
         limit = np.where(contact, CONTACT_STEPS * step,
                          PUSH_BL_PER_S * body_length[fish] / self.fps)
         shift = limited(shift, limit)
-        least = most = None
-        if bounds is not None:
-            least, most = np.zeros((len(fish), 3)), np.zeros((len(fish), 3))
-            pushed = np.flatnonzero(np.any(shift != 0, axis=1))
-            least[pushed], most[pushed] = bounds(fish[pushed], contact[pushed])
-            shift = np.clip(shift, least, most)
+        clamp = _Clamp(bounds, fish)
+        shift = clamp(shift, contact)
         a, b, clear, share_a = a[touching], b[touching], clear[touching], share_a[touching]
         active = np.arange(len(a))  # the pairs whose answer can change (_retested)
         for _ in range(CONTACT_SWEEPS if len(positions) <= ALL_PAIRS_MAX else 0):
@@ -161,25 +157,22 @@ class CollisionResponse:
             part = deficit[still, None] * direction[still, 0]
             before = shift.copy()
             _part(shift, pa[still], pb[still], part, share_a[active][still])
-            shift = limited(shift, limit)
-            if least is not None:
-                shift = np.clip(shift, least, most)
+            shift = clamp(limited(shift, limit))
             active = _retested(before, shift, a, b, active[still])
         if centrelines is not None and len(positions) <= ALL_PAIRS_MAX:
             shift = self._part_bodies(shift, bodies, *near, fish, centrelines, body_length,
-                                      limit + step * EXACT_STEPS, step * LAST_STEPS,
-                                      least, most)
+                                      limit + step * EXACT_STEPS, step * LAST_STEPS, clamp)
         moved = np.flatnonzero(np.any(shift != 0, axis=1))
         return fish[moved], shift[moved]
 
     def _part_bodies(self, shift, bodies, a, b, gap, fish, centrelines, body_length, limit,
-                     last, least, most):
+                     last, clamp):
         """``shift`` (n, 3) m of ``fish`` (n,) with those of the pairs ``a``, ``b`` (P,)
         (indices into fish) whose bodies, as shown after it, still overlap parted by their
         centrelines' deficit, each fish's shift held to ``limit`` (n,) m over EXACT_SWEEPS
         sweeps, then to ``limit + last`` (n,) m over up to LAST_SWEEPS more while bodies
-        still overlap and each sweep leaves them less deep, and always to ``least``,
-        ``most``. Only pairs whose shifted capsules (``bodies``, frame 0) meet can overlap,
+        still overlap and each sweep leaves them less deep, and always to its bounds
+        (``clamp``, a :class:`_Clamp`). Only pairs whose shifted capsules (``bodies``, frame 0) meet can overlap,
         and only pairs whose capsules' ``gap`` (P,) m (a lower bound) before the shift is
         within the two fish's shifts can meet.
 
@@ -236,9 +229,7 @@ class CollisionResponse:
             part = deficit[still, None] * unit[still]
             before = shift.copy()
             _part(shift, pa[still], pb[still], part, share_a[meet][still])
-            shift = limited(shift, cap)
-            if least is not None:
-                shift = np.clip(shift, least, most)
+            shift = clamp(limited(shift, cap))
             active = _retested(before, shift, a, b, meet[still])
         return shift
 
@@ -292,6 +283,29 @@ class CollisionResponse:
         j = near.reshape(-1)
         keep = j >= 0
         return i[keep], j[keep]
+
+
+class _Clamp:
+    """Shifts (n, 3) m of ``fish`` (n,) clipped to their bounds (``pushes``'s ``bounds``; none
+    when it is None), each fish's found when it is first pushed this frame: in the first
+    pushes, in contact or not as they say; in a sweep, in contact (only contacts are swept).
+    (Found for the first pushes alone, a fish first pushed in a sweep, the third of a
+    squeeze, was held where it was.)"""
+
+    def __init__(self, bounds, fish: np.ndarray):
+        self.bounds, self.fish = bounds, fish
+        self.least, self.most = np.zeros((len(fish), 3)), np.zeros((len(fish), 3))
+        self.known = np.zeros(len(fish), dtype=bool)
+
+    def __call__(self, shift: np.ndarray, contact: np.ndarray | None = None) -> np.ndarray:
+        if self.bounds is None:
+            return shift
+        new = np.flatnonzero(~self.known & np.any(shift != 0, axis=1))
+        if len(new):
+            touching = np.ones(len(new), dtype=bool) if contact is None else contact[new]
+            self.least[new], self.most[new] = self.bounds(self.fish[new], touching)
+            self.known[new] = True
+        return np.clip(shift, self.least, self.most)
 
 
 def _share(lengths: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
