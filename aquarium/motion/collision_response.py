@@ -172,9 +172,9 @@ class CollisionResponse:
         centrelines' deficit, each fish's shift held to ``limit`` (n,) m over EXACT_SWEEPS
         sweeps, then to ``limit + last`` (n,) m over up to LAST_SWEEPS more while bodies
         still overlap and each sweep leaves them less deep, and always to its bounds
-        (``clamp``, a :class:`_Clamp`). Only pairs whose shifted capsules (``bodies``, frame 0) meet can overlap,
-        and only pairs whose capsules' ``gap`` (P,) m (a lower bound) before the shift is
-        within the two fish's shifts can meet.
+        (``clamp``, a :class:`_Clamp`). Only pairs whose shifted capsules (``bodies``, frame
+        0) meet can overlap, and only pairs whose capsules' ``gap`` (P,) m (a lower bound)
+        before the shift is within the two fish's shifts can meet.
 
         The capsules hold each body with room to spare (pads for the bend), so pushes that
         part capsules at up to CONTACT_STEPS a frame can fall short only where the capsules
