@@ -95,5 +95,14 @@ void emit_vertex(vec3 position, vec3 tangent_u, vec3 tangent_v, vec2 uv) {
 #endif
 #endif
     v_fish = in_fish;
+    // Cut at the glass and the floor (enabled by FishPass around its draws): the scheduler
+    // keeps the body's centreline inside (aquarium.motion.glass_push), but the soft tail fin
+    // reaches a quarter of a body length further and would show through the glass; cut, it
+    // looks pressed against it. The surface does not cut: a fin may break it.
+    gl_ClipDistance[0] = position.x - tank_lower.x;
+    gl_ClipDistance[1] = tank_upper.x - position.x;
+    gl_ClipDistance[2] = position.y - tank_lower.y;
+    gl_ClipDistance[3] = position.z - tank_lower.z;
+    gl_ClipDistance[4] = tank_upper.z - position.z;
     gl_Position = view_projection * vec4(position, 1.0);
 }

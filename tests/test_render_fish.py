@@ -325,3 +325,35 @@ def test_a_clipped_frame_matches_inside_and_leaves_the_kept_tank_whole(ctx, scen
     assert np.abs(moving_clipped[:, :left] - background).max() <= 1
     assert np.abs(reference[:, :left] - background).max() > 30
     assert np.abs(moving_clipped[:, left:] - reference[:, left:]).max() > 0  # the view moved
+
+
+def test_fish_are_cut_at_the_glass(ctx, scene):
+    # Two fish of 0.2 m whose tails reach past the glass (the soft tail fin reaches a quarter
+    # of a body length past the body): one heading -x with G 0.1 m inside the +x glass, one
+    # heading -z with G 0.1 m inside the +z (front) glass, both 0.19 m from the snout to the
+    # fin's tip behind G. Seen from above, no fish pixel lies past the glass; each is drawn
+    # up to it.
+    tank = scene.tank
+    poses = np.zeros((2, 9))
+    poses[0, :4] = [tank.upper[0] - 0.1, 0.2, -0.05, np.pi]
+    poses[1, :4] = [-0.1, 0.2, tank.upper[2] - 0.1, np.pi / 2]
+    scene.set_fish_looks(2, seed=1)
+    camera = OrthoCamera.fit_tank("top", (640, 360))
+    target = RenderTarget(ctx, camera.size, ids=True)
+    try:
+        scene.render(target, camera, poses, np.full(2, 0.2))
+        ids = target.read_ids()
+    finally:
+        target.release()
+    glass_col = camera.project(np.array([tank.upper[0], 0.2, 0.0]))[0]
+    outside_col = camera.project(np.array([tank.upper[0] + 0.1, 0.2, 0.0]))[0]
+    glass_row = camera.project(np.array([0.0, 0.2, tank.upper[2]]))[1]
+    outside_row = camera.project(np.array([0.0, 0.2, tank.upper[2] + 0.1]))[1]
+    rows, cols = np.nonzero(ids == 1)
+    beyond = (cols - glass_col) * np.sign(outside_col - glass_col)
+    assert beyond.max() <= 1.0  # the glass's own pixel column, where the cut falls
+    assert beyond.max() >= -2.0  # drawn up to it
+    rows, cols = np.nonzero(ids == 2)
+    beyond = (rows - glass_row) * np.sign(outside_row - glass_row)
+    assert beyond.max() <= 1.0
+    assert beyond.max() >= -2.0

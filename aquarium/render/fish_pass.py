@@ -11,7 +11,9 @@ behind it and fins read as translucent.
 
 from __future__ import annotations
 
+import contextlib
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import moderngl
@@ -46,6 +48,26 @@ INSTANCE_WIDTH = 12  # float32 columns of an instance row
 BOUND_MARGIN = 1.15
 # The wet sheen of fish up close: specular * gain + floor (at most 1), shininess * tightening.
 SHEEN_GAIN, SHEEN_FLOOR, SHEEN_TIGHTENING = 1.5, 0.25, 1.8
+
+
+# The fish shaders cut the fish at the tank's four walls and floor with this many clip
+# distances (fish_vertex.glsl); GL_CLIP_DISTANCE0 is the first one's enable.
+GLASS_CLIP_PLANES = 5
+_GL_CLIP_DISTANCE0 = 0x3000
+
+
+@contextlib.contextmanager
+def cut_at_glass(ctx: moderngl.Context) -> Iterator[None]:
+    """Fish programs drawn inside are cut at the glass and the floor (the clip distances
+    fish_vertex.glsl writes; enabled only here, as a program that writes none leaves enabled
+    ones undefined)."""
+    for plane in range(GLASS_CLIP_PLANES):
+        ctx.enable_direct(_GL_CLIP_DISTANCE0 + plane)
+    try:
+        yield
+    finally:
+        for plane in range(GLASS_CLIP_PLANES):
+            ctx.disable_direct(_GL_CLIP_DISTANCE0 + plane)
 
 
 def instance_format(program: moderngl.Program) -> tuple[str, list[str]]:
@@ -345,9 +367,10 @@ class FishPass:
         self.frames.use(FRAMES_UNIT)
         self.patterns.use(PATTERNS_UNIT)
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        for level, count in zip(self.levels, self.fish_per_level, strict=True):
-            if count and level.body_triangles:
-                level.body_vao.render(moderngl.TRIANGLES, instances=int(count))
+        with cut_at_glass(self.ctx):
+            for level, count in zip(self.levels, self.fish_per_level, strict=True):
+                if count and level.body_triangles:
+                    level.body_vao.render(moderngl.TRIANGLES, instances=int(count))
 
     def draw_fins(self) -> None:
         """Draw the prepared fish's fins, after everything opaque: one plate seen from either
@@ -361,7 +384,8 @@ class FishPass:
         ctx.disable(moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        with translucent_writes(ctx.fbo, ids=True):  # a fin's ID marks the fish it belongs to
+        # A fin's ID marks the fish it belongs to.
+        with translucent_writes(ctx.fbo, ids=True), cut_at_glass(ctx):
             for level, count in reversed(list(zip(self.levels, self.fish_per_level,
                                                   strict=True))):
                 if count and level.fin_triangles:

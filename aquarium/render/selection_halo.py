@@ -17,7 +17,7 @@ import numpy as np
 from aquarium.render import attributes as attr
 from aquarium.render.cameras import Camera
 from aquarium.render.fish_geometry import BODY_FORMAT
-from aquarium.render.fish_pass import FRAMES_UNIT, FishPass, instance_format
+from aquarium.render.fish_pass import FRAMES_UNIT, FishPass, cut_at_glass, instance_format
 from aquarium.render.shaders import create_program
 from aquarium.render.uniforms import FRAME
 
@@ -80,7 +80,8 @@ class SelectionHalo:
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.cull_face = "front"
         try:
-            self._vaos[self._level].render(moderngl.TRIANGLES)
+            with cut_at_glass(ctx):  # as the body it surrounds
+                self._vaos[self._level].render(moderngl.TRIANGLES)
         finally:
             ctx.cull_face = "back"
 
