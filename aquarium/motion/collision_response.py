@@ -289,8 +289,7 @@ class _Clamp:
     """Shifts (n, 3) m of ``fish`` (n,) clipped to their bounds (``pushes``'s ``bounds``; none
     when it is None), each fish's found when it is first pushed this frame: in the first
     pushes, in contact or not as they say; in a sweep, in contact (only contacts are swept).
-    (Found for the first pushes alone, a fish first pushed in a sweep, the third of a
-    squeeze, was held where it was.)"""
+    So a fish first pushed in a sweep, the third of a squeeze, can give way too."""
 
     def __init__(self, bounds, fish: np.ndarray):
         self.bounds, self.fish = bounds, fish

@@ -14,13 +14,10 @@ where its centreline comes nearer than ``HALF_WIDTH_BL``, as two bodies overlap 
 centrelines come nearer than two), and the fish is pushed in at the rate that clears the
 deepest excess by its frame, at most ``GLASS_STEPS`` of the library's largest steps a frame.
 At the tail fin's base, 0.015 body lengths wide each side, that half-width leaves room for a
-push's lag: with the carp profile's own half-width and half-height at each end the tail's
-centreline crossed the glass in 9.8 % of fish-frames (100 fish in the window's full scene)
-against 2.6 %. Ahead of time the push is as fast: a tail swings out at up to about a step a
-frame, and at the gentler nudge of the pushes between fish (``PUSH_BL_PER_S``) the 30 fish
-above still had a tail through in 0.92 % of fish-frames, against 0.29 %. The scheduler clamps
-the push as it does the others (the tank rule's guarantee holds) and applies it before the
-pushes between fish, which then see it.
+push's lag; and ahead of time the push is as fast as where the body is through, since a tail
+swings out at up to about a step a frame (docs/DESIGN.md has what gentler choices left
+through the glass). The scheduler clamps the push as it does the others (the tank rule's
+guarantee holds) and applies it before the pushes between fish, which then see it.
 """
 
 from __future__ import annotations
