@@ -6,8 +6,6 @@ import numpy as np
 
 from aquarium.motion.body_clearance import (
     HALF_WIDTH_BL,
-    centreline_distance,
-    centreline_offset,
     overlap_fraction,
     overlapping_pairs,
     segment_distance,
@@ -46,17 +44,3 @@ def test_crossing_and_parallel_fish():
     poses[1, 1] = 0.2 + 2 * HALF_WIDTH_BL * 0.2 + 1e-3
     assert len(overlapping_pairs(poses, lengths)) == 0
     assert overlap_fraction(poses[None], lengths) == 0.0
-
-
-def test_centreline_offset_joins_the_closest_points(rng):
-    # Its length is the polylines' distance, and it runs from a point of b to a point of a:
-    # moving a back along it makes the two polylines touch.
-    n, j = 60, 6
-    a = np.cumsum(rng.uniform(-0.1, 0.1, (n, j, 3)), axis=1)
-    b = np.cumsum(rng.uniform(-0.1, 0.1, (n, j, 3)), axis=1) + rng.uniform(-0.2, 0.2, (n, 1, 3))
-    off = centreline_offset(a, b)
-    distance = centreline_distance(a, b)
-    assert distance.max() > 0.05
-    np.testing.assert_allclose(np.linalg.norm(off, axis=1), distance, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(centreline_distance(a - off[:, None], b), 0.0, rtol=0,
-                               atol=1e-9)

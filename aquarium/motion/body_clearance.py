@@ -71,16 +71,6 @@ def centreline_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return d.min(axis=(-2, -1))
 
 
-def centreline_offset(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """(..., 3) the vector from the closest point of polyline ``b`` (..., J, 3) to the closest
-    point of polyline ``a`` (..., J, 3): its length is :func:`centreline_distance`."""
-    off = closest_offset(a[..., :-1, None, :], a[..., 1:, None, :],
-                         b[..., None, :-1, :], b[..., None, 1:, :])  # (..., J-1, J-1, 3)
-    flat = off.reshape(*off.shape[:-3], -1, 3)
-    best = np.einsum("...i,...i->...", flat, flat).argmin(axis=-1)
-    return np.take_along_axis(flat, best[..., None, None], axis=-2)[..., 0, :]
-
-
 def overlapping_pairs(poses: np.ndarray, lengths: np.ndarray) -> np.ndarray:
     """(m, 2) int64 fish pairs i < j whose bodies overlap in poses (K, 9) (lengths (K,) m)."""
     k = len(poses)

@@ -41,7 +41,14 @@ from __future__ import annotations
 import numpy as np
 
 from aquarium.motion.avoidance import Avoidance, Placements, bounding_spheres, capsule_box
-from aquarium.motion.body_clearance import HALF_WIDTH_BL, centreline_offset, closest_offset
+from aquarium.motion.body_clearance import HALF_WIDTH_BL
+from aquarium.motion.contact_sweeps import (
+    NEEDS_JOINTS,
+    PARTED,
+    body_sweep,
+    contact_sweep,
+    planned_gaps,
+)
 from aquarium.motion.scheduler_database import SegmentDatabase
 
 # Planned frames looked ahead (0.2 s at 30 fps): the nudges start a few frames before a
@@ -113,9 +120,11 @@ class CollisionResponse:
         a, b, clear = a[meet], b[meet], clear[meet]
         if not len(a):
             return none
-        bodies = _Capsules(caps, pads)
-        gap, direction = bodies.gaps(a, b, clear, valid[a] & valid[b])  # (P, H), (P, H, 3)
-        near = a, b, gap[:, 0]  # the pairs a shift can bring into contact, their gaps now
+        bodies = _capsules(caps, pads)
+        # (P, H) m, (P, H, 3)
+        gap, direction = planned_gaps(a, b, clear, valid[a] & valid[b], *bodies)
+        # the pairs a shift can bring into contact, their gaps now
+        near = a, b, np.ascontiguousarray(gap[:, 0])
         # Closing the deficit at frame m by then takes deficit / (m + 1) a frame from now.
         rate = (clear[:, None] - gap) / np.arange(1, gap.shape[1] + 1)
         worst = rate.argmax(axis=1)
@@ -143,22 +152,9 @@ class CollisionResponse:
         clamp = _Clamp(bounds, fish)
         shift = clamp(shift, contact)
         a, b, clear, share_a = a[touching], b[touching], clear[touching], share_a[touching]
-        active = np.arange(len(a))  # the pairs whose answer can change (_retested)
-        for _ in range(CONTACT_SWEEPS if len(positions) <= ALL_PAIRS_MAX else 0):
-            # A fish pushed off one body may be pushed into another: part what is still in
-            # contact, from the shifted frame.
-            pa, pb = a[active], b[active]
-            gap, direction = bodies.first_frame(shift).gaps(pa, pb, clear[active],
-                                                            np.ones((len(pa), 1), dtype=bool))
-            deficit = clear[active] - gap[:, 0]
-            still = deficit > 0
-            if not still.any():
-                break
-            part = deficit[still, None] * direction[still, 0]
-            before = shift.copy()
-            _part(shift, pa[still], pb[still], part, share_a[active][still])
-            shift = clamp(limited(shift, limit))
-            active = _retested(before, shift, a, b, active[still])
+        if len(positions) <= ALL_PAIRS_MAX:
+            shift = _contact_sweeps(shift, bodies, a, b, clear, share_a[:, 0].copy(), limit,
+                                    clamp)
         if centrelines is not None and len(positions) <= ALL_PAIRS_MAX:
             shift = self._part_bodies(shift, bodies, *near, fish, centrelines, body_length,
                                       limit + step * EXACT_STEPS, step * LAST_STEPS, clamp)
@@ -184,53 +180,38 @@ class CollisionResponse:
         where one fish of the pair is held at the glass, ``last`` more for the other."""
         lengths = body_length[fish]
         need = (HALF_WIDTH_BL + EXACT_CLEARANCE_BL / 2) * (lengths[a] + lengths[b])
-        share_a = _share(lengths, a, b)
+        share_a = _share(lengths, a, b)[:, 0]
         # A capsule holds its piece of the body's tube (half-width plus the bend's stray), so
         # the centrelines are at least the capsules' gap plus both half-widths apart.
         touch = HALF_WIDTH_BL * (lengths[a] + lengths[b])
         room = need - touch
-        joints = None
-        overlapping = np.arange(len(a))
+        joints = np.zeros((0, 0, 3))  # found when first needed
+        overlapping = len(a)
         active = np.arange(len(a))  # the pairs whose answer can change (_retested)
         last_depth = np.inf
         for sweep in range(EXACT_SWEEPS + LAST_SWEEPS):
             cap = limit if sweep < EXACT_SWEEPS else limit + last
-            if sweep == EXACT_SWEEPS and not len(overlapping):
+            if sweep == EXACT_SWEEPS and not overlapping:
                 # The last sweeps run only where bodies still overlap (not merely come within
                 # the clearance), which the first sweeps leave in few frames of a crowd.
                 break
-            size = np.sqrt(np.einsum("ni,ni->n", shift, shift))
-            maybe = active[gap[active] < room[active] + size[a[active]] + size[b[active]]]
-            now = bodies.first_frame(shift).least_gaps(a[maybe], b[maybe], room[maybe])
-            meet = maybe[now[:, 0] < room[maybe]]
-            if not len(meet):
+            found = body_sweep(shift, a, b, gap, room, need, touch, share_a, active,
+                               *bodies, joints, cap)
+            if found[0] == NEEDS_JOINTS:
+                joints = np.ascontiguousarray(centrelines(fish))  # (n, J, 3)
+                found = body_sweep(shift, a, b, gap, room, need, touch, share_a, active,
+                                   *bodies, joints, cap)
+            what, parted, short, overlapping, depth = found
+            if what != PARTED:
                 break
-            pa, pb = a[meet], b[meet]
-            if joints is None:
-                joints = centrelines(fish)  # (n, J, 3)
-            now_a = joints[pa] + shift[pa][:, None]
-            now_b = joints[pb] + shift[pb][:, None]
-            off = centreline_offset(now_a, now_b)  # (m, 3), from b towards a
-            dist = np.sqrt(np.einsum("pi,pi->p", off, off))
-            deficit = need[meet] - dist
-            still = deficit > 0
-            overlapping = meet[dist < touch[meet]]
-            if not still.any():
-                break
-            depth = np.maximum(touch[meet] - dist, 0.0).sum()  # m, over the bodies overlapping
             if sweep > EXACT_SWEEPS and depth >= last_depth:
                 # A last sweep that left them no less deep in each other: what is left is
                 # held (by the glass, the box), and more sweeps would find it so again.
                 break
             last_depth = depth
-            # Axes that touch give no direction: part the fish's snouts instead.
-            apart = np.where((dist > 1e-9)[:, None], off, now_a[:, 0] - now_b[:, 0])
-            unit = apart / np.maximum(np.linalg.norm(apart, axis=1), 1e-300)[:, None]
-            part = deficit[still, None] * unit[still]
-            before = shift.copy()
-            _part(shift, pa[still], pb[still], part, share_a[meet][still])
-            shift = clamp(limited(shift, cap))
-            active = _retested(before, shift, a, b, meet[still])
+            parted = clamp(parted)
+            active = _retested(shift, parted, a, b, short)
+            shift = parted
         return shift
 
     def largest_push(self, scale: np.ndarray) -> np.ndarray:
@@ -304,7 +285,8 @@ class _Clamp:
             touching = np.ones(len(new), dtype=bool) if contact is None else contact[new]
             self.least[new], self.most[new] = self.bounds(self.fish[new], touching)
             self.known[new] = True
-        return np.clip(shift, self.least, self.most)
+        # (minimum of maximum: np.clip's values, at a fraction of its cost on small arrays)
+        return np.minimum(np.maximum(shift, self.least), self.most)
 
 
 def _share(lengths: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -320,6 +302,23 @@ def _part(shift: np.ndarray, a: np.ndarray, b: np.ndarray, part: np.ndarray,
     ``shift`` (n, 3) in place: ``share_a`` (P, 1) of it to a, the rest against b."""
     np.add.at(shift, a, part * share_a)
     np.add.at(shift, b, part * (share_a - 1))
+
+
+def _contact_sweeps(shift, bodies, a, b, clear, share_a, limit, clamp):
+    """``shift`` (n, 3) m with the pairs ``a``, ``b`` (P,) whose capsules (``bodies``, of
+    :func:`_capsules`; the first frame's) are in contact parted over CONTACT_SWEEPS
+    sweeps: a fish pushed off one body may be pushed into another, so what is still closer
+    than ``clear`` (P,) m after the shifts so far is parted again, ``share_a`` (P,) of it
+    moving a, each fish's shift held to ``limit`` (n,) m and its bounds (``clamp``)."""
+    active = np.arange(len(a))  # the pairs whose answer can change (_retested)
+    for _ in range(CONTACT_SWEEPS):
+        parted, short = contact_sweep(shift, a, b, clear, share_a, active, *bodies, limit)
+        if not len(short):
+            break
+        parted = clamp(parted)
+        active = _retested(shift, parted, a, b, short)
+        shift = parted
+    return shift
 
 
 def _retested(before: np.ndarray, shift: np.ndarray, a: np.ndarray, b: np.ndarray,
@@ -340,75 +339,12 @@ def limited(shift: np.ndarray, limit: np.ndarray) -> np.ndarray:
     return shift * np.minimum(1.0, limit / np.maximum(size, 1e-300))[:, None]
 
 
-class _Capsules:
-    """The two capsules of each of n fish over H frames: ends ``caps`` (n, H, 3, 3) and pads
-    (n, H, 2) m, with their bounding spheres (centres (n, H, 2, 3), radii (n, H, 2)), found
-    once a frame for every pair the fish is in."""
-
-    def __init__(self, caps: np.ndarray, pads: np.ndarray, centre=None, radius=None):
-        self.caps, self.pads = caps, pads
-        if centre is None:
-            centre, radius = bounding_spheres(caps, pads)
-        self.centre, self.radius = centre, radius
-
-    def first_frame(self, shift: np.ndarray) -> _Capsules:
-        """The capsules of the first frame only, every fish moved by ``shift`` (n, 3) m."""
-        move = shift[:, None, None, :]
-        return _Capsules(self.caps[:, :1] + move, self.pads[:, :1],
-                         self.centre[:, :1] + move, self.radius[:, :1])
-
-    def gaps(self, a: np.ndarray, b: np.ndarray, clear: np.ndarray, valid: np.ndarray):
-        """Least gap (P, H) m between the capsules of fish ``a`` (P,) and of fish ``b`` (P,),
-        and the unit direction (P, H, 3) that parts them fastest (from b towards a). Exact
-        where the gap is below ``clear`` (P,) m on frames ``valid`` (P, H), with its
-        direction; elsewhere a lower bound (the capsules' bounding spheres' gap, which never
-        pushes) with none, and +inf on frames not valid."""
-        gap, close, off, dist = self._capsule_gaps(a, b, clear, valid)
-        direction = np.zeros((*gap.shape[:2], 3))
-        r, t, p, q = close
-        if not len(r):
-            return gap.min(axis=(2, 3)), direction
-        # Axes that touch give no direction: part the capsules' middles instead.
-        fa, fb = a[r], b[r]
-        off = np.where((dist > 1e-9)[:, None], off,
-                       self.centre[fa, t, p] - self.centre[fb, t, q])
-        unit = off / np.maximum(np.sqrt(np.einsum("...i,...i->...", off, off)), 1e-300)[:, None]
-        flat = gap.reshape(*gap.shape[:2], 4)
-        best = flat.argmin(axis=-1)
-        least = np.take_along_axis(flat, best[..., None], axis=-1)[..., 0]
-        # The direction of the closest capsule pair of each (pair, frame) that has one.
-        chosen = (p * 2 + q) == best[r, t]
-        direction[r[chosen], t[chosen]] = unit[chosen]
-        return least, direction
-
-    def least_gaps(self, a: np.ndarray, b: np.ndarray, clear: np.ndarray) -> np.ndarray:
-        """The least gaps (P, H) of :meth:`gaps` on every frame, without their directions."""
-        return self._capsule_gaps(a, b, clear, None)[0].min(axis=(2, 3))
-
-    def _capsule_gaps(self, a: np.ndarray, b: np.ndarray, clear: np.ndarray,
-                      valid: np.ndarray | None):
-        """Gaps (P, H, 2, 2) m between each capsule of fish ``a`` (P,) and each of fish ``b``
-        (P,), exact where below ``clear`` (P,) m on frames ``valid`` (P, H) (None: all),
-        else the bounding spheres' gap; with the exact ones' indices (r, t, p, q) into it,
-        their closest-point offsets (E, 3) and distances (E,) m."""
-        off = self.centre[a][:, :, :, None] - self.centre[b][:, :, None]  # (P, H, 2, 2, 3)
-        radii = self.radius[a][:, :, :, None] + self.radius[b][:, :, None]
-        # The bounding spheres' gap bounds the capsules' from below: only pairs of capsules
-        # whose spheres come within the clearance can push.
-        gap = np.sqrt(np.einsum("...i,...i->...", off, off)) - radii
-        if valid is not None:
-            gap[~valid] = np.inf
-        close = np.nonzero(gap < clear[:, None, None, None])
-        r, t, p, q = close
-        if not len(r):
-            return gap, close, None, None
-        fa, fb = a[r], b[r]
-        caps = self.caps
-        off = closest_offset(caps[fa, t, p], caps[fa, t, p + 1], caps[fb, t, q],
-                             caps[fb, t, q + 1])
-        dist = np.sqrt(np.einsum("...i,...i->...", off, off))
-        gap[r, t, p, q] = dist - self.pads[fa, t, p] - self.pads[fb, t, q]
-        return gap, close, off, dist
+def _capsules(caps: np.ndarray, pads: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The two capsules of each of n fish over H frames, as :mod:`contact_sweeps` reads them:
+    their bounding spheres' centres (n, H, 2, 3) and radii (n, H, 2), their ends ``caps``
+    (n, H, 3, 3) and pads (n, H, 2) m; found once a frame for every pair the fish is in."""
+    centre, radius = bounding_spheres(caps, pads)
+    return tuple(np.ascontiguousarray(x) for x in (centre, radius, caps, pads))
 
 
 def remaining_boxes(db: SegmentDatabase) -> tuple[np.ndarray, np.ndarray]:
