@@ -33,7 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from aquarium.body.skeleton import local_joints, to_world
-from aquarium.motion.body_clearance import HALF_WIDTH_BL, segment_distance
+from aquarium.motion.body_clearance import HALF_WIDTH_BL
+from aquarium.motion.candidate_gaps import candidate_gaps
 from aquarium.motion.scheduler_database import SegmentDatabase, move_flip, move_segment
 from aquarium.pose import rotate_y
 
@@ -242,30 +243,8 @@ class Avoidance:
         meet = np.all((c_lo[:, :, None] <= o_hi[:, None]) & (o_lo[:, None] <= c_hi[:, :, None]),
                       axis=-1)  # (n, W, M)
         a, wc, b = np.nonzero(meet)
-        if len(a):
-            both = cvalid[a, wc] & jvalid[a, b]  # (P, H)
-            # Bounding spheres of the capsules (centre, half-length plus pad), found once per
-            # candidate and per plan, then paired: (P, H, 2, 2).
-            c_centre, c_radius = bounding_spheres(c, cpad)
-            o_centre, o_radius = bounding_spheres(o, opad)
-            off = c_centre[a, wc][:, :, :, None] - o_centre[a, b][:, :, None]
-            gap = np.sqrt(np.einsum("...i,...i->...", off, off)) - (
-                c_radius[a, wc][:, :, :, None] + o_radius[a, b][:, :, None])
-            close = np.nonzero((gap < margin[a, None, None, None]) & both[..., None, None])
-            if len(close[0]):
-                r, t, p, q = close
-                ar, wr, br = a[r], wc[r], b[r]
-                exact = segment_distance(c[ar, wr, t, p], c[ar, wr, t, p + 1], o[ar, br, t, q],
-                                         o[ar, br, t, q + 1])
-                gap[close] = exact - cpad[ar, wr, t, p] - opad[ar, br, t, q]
-            # The least of the four capsule pairs, elementwise (short axes reduce slowly).
-            least = np.minimum(np.minimum(gap[..., 0, 0], gap[..., 0, 1]),
-                               np.minimum(gap[..., 1, 0], gap[..., 1, 1]))
-            gap = np.where(both, least, np.inf)  # (P, H)
-            # nonzero lists the pairs in (chooser, candidate) order: reduce each run at once.
-            pair = a * w + wc
-            run = np.flatnonzero(np.r_[True, pair[1:] != pair[:-1]])
-            per_frame.reshape(n * w, span)[pair[run], :h] = np.minimum.reduceat(gap, run, axis=0)
+        candidate_gaps(a, wc, b, c, cpad, o, opad, cvalid, jvalid,
+                       np.ascontiguousarray(margin, dtype=np.float64), per_frame, h)
         if give is not None:
             per_frame += give[:, None, None] * np.arange(1, span + 1)
         least = per_frame.min(axis=2, initial=np.inf)
