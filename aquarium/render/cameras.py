@@ -23,13 +23,20 @@ def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarray:
     eye, target, up = (np.asarray(v, dtype=np.float64) for v in (eye, target, up))
     back = eye - target
     back /= np.linalg.norm(back)
-    right = np.cross(up, back)
+    right = _cross(up, back)
     right /= np.linalg.norm(right)
-    true_up = np.cross(back, right)
+    true_up = _cross(back, right)
     view = np.eye(4)
     view[0, :3], view[1, :3], view[2, :3] = right, true_up, back
     view[:3, 3] = -view[:3, :3] @ eye
     return view
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b of two (3,) vectors: np.cross's arithmetic without its cost for one pair (the
+    views are rebuilt several times a frame)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
 
 
 def perspective(fov_y: float, aspect: float, near: float, far: float) -> np.ndarray:
