@@ -35,6 +35,7 @@ import numpy as np
 from aquarium.body.skeleton import local_joints, to_world
 from aquarium.motion.body_clearance import HALF_WIDTH_BL
 from aquarium.motion.candidate_gaps import candidate_gaps
+from aquarium.motion.fish_grid import grid_cells, grid_neighbours
 from aquarium.motion.scheduler_database import SegmentDatabase, move_flip, move_segment
 from aquarium.pose import rotate_y
 
@@ -137,39 +138,16 @@ class Avoidance:
                 self._grid[0] != k:
             self._build_grid(where, positions, frame, max_step)
         _, size, dims, order, start, _ = self._grid
-        cell = np.clip(((positions[fish] - self.tank_lower) / size).astype(np.int64), 0,
-                       dims - 1)
-        offsets = _CELL_OFFSETS
-        near = cell[:, None, :] + offsets[None]
-        valid = np.all((near >= 0) & (near < dims), axis=-1)
-        key = (near[..., 0] * dims[1] + near[..., 1]) * dims[2] + near[..., 2]
-        key = np.where(valid, key, 0)
-        count = np.where(valid, start[key + 1] - start[key], 0)  # (n, 27)
-        cum = np.cumsum(count, axis=1)
         most = min(MAX_NEIGHBOURS, cap)
-        if most == 0:
-            return np.zeros((len(fish), 0), dtype=np.int64)
-        slot = np.arange(most + 1)
-        which = (cum[:, :, None] <= slot[None, None, :]).sum(axis=1)  # (n, M + 1) cell column
-        which = np.minimum(which, 26)
-        rows = np.arange(len(fish))[:, None]
-        before = cum[rows, which] - count[rows, which]
-        member = order[np.minimum(start[key[rows, which]] + slot - before, k - 1)]
-        member = np.where(slot < cum[:, -1:], member, -1)
-        member = np.where(member == fish[:, None], -1, member)
-        # Drop the extra slot where the fish itself was not among the first M.
-        keep = np.argsort(member < 0, axis=1, kind="stable")[:, :most]
-        return member[rows, keep]
+        return grid_neighbours(np.ascontiguousarray(fish, dtype=np.int64), positions,
+                               self.tank_lower, size, dims, order, start, most)
 
     def _build_grid(self, where, positions, frame, max_step):
         k = len(where.row)
         size = 2 * (self.reach * where.scale.max() + GRID_EVERY * max_step * where.scale.max())
         dims = np.maximum(np.ceil(self.tank_size / size).astype(np.int64), 1)
-        cell = np.clip(((positions - self.tank_lower) / size).astype(np.int64), 0, dims - 1)
-        key = (cell[:, 0] * dims[1] + cell[:, 1]) * dims[2] + cell[:, 2]
-        order = np.argsort(key, kind="stable")
-        start = np.searchsorted(key[order], np.arange(dims.prod() + 1))
-        self._grid = (k, size, dims, order, start, frame)
+        order, start = grid_cells(positions, self.tank_lower, float(size), dims)
+        self._grid = (k, float(size), dims, order, start, frame)
         self._grid_frame = frame
 
     def clearance(
@@ -278,8 +256,3 @@ def capsule_box(points: np.ndarray, pad: np.ndarray, valid: np.ndarray):
     return lo, hi
 
 
-_CELL_OFFSETS = np.array(
-    sorted(((a, b, c) for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (-1, 0, 1)),
-           key=lambda o: (abs(o[0]) + abs(o[1]) + abs(o[2]), o)),
-    dtype=np.int64,
-)
