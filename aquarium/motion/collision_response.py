@@ -155,9 +155,10 @@ class CollisionResponse:
         if len(positions) <= ALL_PAIRS_MAX:
             shift = _contact_sweeps(shift, bodies, a, b, clear, share_a[:, 0].copy(), limit,
                                     clamp)
-        if centrelines is not None and len(positions) <= ALL_PAIRS_MAX:
-            shift = self._part_bodies(shift, bodies, *near, fish, centrelines, body_length,
-                                      limit + step * EXACT_STEPS, step * LAST_STEPS, clamp)
+            if centrelines is not None:
+                shift = self._part_bodies(shift, bodies, *near, fish, centrelines, body_length,
+                                          limit + step * EXACT_STEPS, step * LAST_STEPS,
+                                          clamp)
         moved = np.flatnonzero(np.any(shift != 0, axis=1))
         return fish[moved], shift[moved]
 

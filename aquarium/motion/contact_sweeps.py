@@ -1,13 +1,14 @@
-"""One sweep of the collision response's passes over the pairs in contact, compiled (numba).
+"""The collision response's capsule gaps and sweeps, compiled (numba).
 
-A sweep tests a few hundred pairs of fish, each by its four pairs of capsules (and, in the
-exact pass, by its two centrelines' 25 pairs of segments), and parts those still too close.
-Written with numpy, a sweep is some 150 calls on arrays of a few hundred rows, and the
-response runs up to 14 sweeps a frame in a crowd: the calls' overhead, not the arithmetic,
-was most of the scheduler's frame. Here each sweep is one call. The arithmetic is the numpy
+The response's first pass measures a few hundred pairs of fish over their planned frames,
+each by its four pairs of capsules (:func:`planned_gaps`); then its sweeps part those still
+too close, by capsules (:func:`contact_sweep`) and by centrelines, 25 pairs of segments
+(:func:`body_sweep`). Written with numpy, a sweep was some 150 calls on arrays of a few
+hundred rows, and a crowd runs up to 14 a frame: the calls' overhead, not the arithmetic,
+was most of the scheduler's frame. Here each pass is one call. The arithmetic is the numpy
 code's (:mod:`aquarium.motion.capsule_geometry`), so both give the same pushes up to
-rounding. The bounds each push is
-clamped to stay with the caller, which finds them for a fish when it is first pushed.
+rounding. The bounds each push is clamped to stay with the caller, which finds a fish's when
+it is first pushed.
 
 Shapes: ``n`` fish, ``P`` pairs ``a``, ``b`` (indices into the fish), the planned frames'
 capsules (the sweeps read the first): ends ``caps`` (n, H, 3, 3), pads (n, H, 2), bounding
