@@ -46,22 +46,15 @@ def closest_offset(
     tiny = 1e-18
     ae = a * e
     denom = ae - b * b
-    # Clamping to [0, 1] as minimum(maximum(x, 0), 1): the same values as np.clip, which costs
-    # several times more per call on the small arrays the collision sweeps pass.
     s = np.where(denom > tiny * np.maximum(ae, tiny),
-                 _unit_clamp((b * f - c * e) / np.maximum(denom, tiny)), 0.0)
+                 np.clip((b * f - c * e) / np.maximum(denom, tiny), 0.0, 1.0), 0.0)
     t = (b * s + f) / np.maximum(e, tiny)
     # t outside [0, 1]: clamp it and recompute s for the clamped t.
     a_safe = np.maximum(a, tiny)
-    s = np.where(t < 0, _unit_clamp(-c / a_safe),
-                 np.where(t > 1, _unit_clamp((b - c) / a_safe), s))
-    t = _unit_clamp(t)
+    s = np.where(t < 0, np.clip(-c / a_safe, 0.0, 1.0),
+                 np.where(t > 1, np.clip((b - c) / a_safe, 0.0, 1.0), s))
+    t = np.clip(t, 0.0, 1.0)
     return p1 + d1 * s[..., None] - (p2 + d2 * t[..., None])
-
-
-def _unit_clamp(x: np.ndarray) -> np.ndarray:
-    """``x`` clamped to [0, 1]."""
-    return np.minimum(np.maximum(x, 0.0), 1.0)
 
 
 def centreline_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
