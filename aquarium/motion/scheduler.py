@@ -41,6 +41,7 @@ from aquarium.motion.glass_push import glass_pushes
 from aquarium.motion.graph import SegmentGraph, build_graph
 from aquarium.motion.keep_out import clear_of_boxes
 from aquarium.motion.library import SegmentLibrary
+from aquarium.motion.pose_placement import place_poses
 from aquarium.motion.scheduler_database import (
     SegmentDatabase,
     build_database,
@@ -73,7 +74,7 @@ from aquarium.motion.steering import (
     Search,
     Steering,
 )
-from aquarium.pose import GX, GY, GZ, POSITION, RY, RZ, rotate_y
+from aquarium.pose import GX, GZ, POSITION, rotate_y
 from aquarium.tank import DEFAULT_TANK, Tank
 
 # G keeps this many body lengths off the glass, so the head stays in the water too.
@@ -126,8 +127,6 @@ CONTACT_WALL_KEEP_BL = 0.1
 # Pushed fish a frame whose segment end's room is found (see _apply_pushes): a few dozen fish
 # push at once in tanks of up to a hundred, hundreds in crowds of thousands.
 SLACK_BUDGET = 32
-# One pose row (9 float64) as a single item, for gathering rows (see _make_buffers).
-_POSE_ROW = np.dtype((np.void, 9 * 8))
 # Per-fish arrays (K, ...) that adding and removing fish resize (see add_fish, remove_fish).
 PER_FISH = (
     "body_length", "scale", "lower", "upper", "segment", "flip", "_y_scale", "frame", "origin",
@@ -254,9 +253,6 @@ class Scheduler:
         self._next_uid = k
         self._keys = fish_random.stream_keys(self.seed, np.arange(k))
         self._draws = np.zeros(k, dtype=np.uint64)
-        # The packed poses seen as one 72-byte item per row: numpy gathers whole items in one
-        # pass, where a 2-D take copies each row in a loop of its own (see _update_pose).
-        self._library_rows = np.ascontiguousarray(db.poses).view(_POSE_ROW).reshape(-1)
         self._make_buffers()
         self.queues = ControlQueues(k)
         self.steering = Steering(self.rule, ARRIVE_RADIUS_M, "lookahead")
@@ -279,12 +275,9 @@ class Scheduler:
     def _make_buffers(self) -> None:
         k = self.n_fish
         # Two pose buffers used in turn, so the previous frame's array stays valid for one
-        # more advance; scratch rows for the placement.
+        # more advance.
         self._pose_buffers = (np.zeros((k, 9)), np.zeros((k, 9)))
         self._poses = self._pose_buffers[self.frame_index % 2]
-        self._scratch = np.empty((3, k))
-        # The same buffers seen as one 72-byte item per row, like _library_rows.
-        self._pose_rows = tuple(b.view(_POSE_ROW).reshape(k) for b in self._pose_buffers)
 
     def _uniform(self, fish: np.ndarray, n: int) -> np.ndarray:
         """(len(fish), n) uniform draws in [0, 1) from each fish's own stream."""
@@ -488,40 +481,12 @@ class Scheduler:
     # internals
 
     def _update_pose(self) -> None:
-        """Place every fish's current local pose: ``G = origin + scale R_y(heading) F p`` with
-        F = diag(1, flip, 1), ``ry = heading + ry_local``, ``rz = flip rz_local``; the bends are
-        taken as they are."""
-        which = self.frame_index % 2
-        poses = self._pose_buffers[which]
-        # One gather of whole rows into the output buffer, then the placement in place with
-        # (K,) scratch rows: no (K, 9) temporaries, and each placed column is written once.
-        np.take(self._library_rows, self._row, out=self._pose_rows[which])
-        x, y, z, ry = poses[:, GX], poses[:, GY], poses[:, GZ], poses[:, RY]
-        a, b, c = self._scratch
-        # pose.rotate_y in place (this runs for every fish every frame): x' = cos x + sin z
-        # (into a), z' = cos z - sin x (into c), before either is overwritten; then scale and
-        # move to the origin.
-        np.multiply(self.cos, x, out=a)
-        np.multiply(self.sin, z, out=b)
-        a += b
-        np.multiply(self.cos, z, out=c)
-        np.multiply(self.sin, x, out=b)
-        c -= b
-        a *= self.scale
-        np.add(a, self.origin[:, 0], out=x)
-        c *= self.scale
-        np.add(c, self.origin[:, 2], out=z)
-        np.multiply(y, self._y_scale, out=a)
-        np.add(a, self.origin[:, 1], out=y)
-        poses[:, RZ] *= self.flip
-        # ry - 2 pi floor((ry + pi) / 2 pi) wraps into [-pi, pi) like wrap_angle, but floor is
-        # several times cheaper than numpy's float remainder.
-        np.add(ry, self.heading, out=c)
-        np.add(c, np.pi, out=a)
-        a *= 1 / (2 * np.pi)
-        np.floor(a, out=a)
-        a *= 2 * np.pi
-        np.subtract(c, a, out=ry)
+        """Place every fish's current local pose (:func:`place_poses`): ``G = origin + scale
+        R_y(heading) F p`` with F = diag(1, flip, 1), ``ry = heading + ry_local``,
+        ``rz = flip rz_local``; the bends are taken as they are."""
+        poses = self._pose_buffers[self.frame_index % 2]
+        place_poses(self.database.poses, self._row, self.cos, self.sin, self.scale,
+                    self._y_scale, self.flip, self.heading, self.origin, poses)
         self._poses = poses
 
     def _apply_pushes(self) -> None:
