@@ -74,6 +74,7 @@ from aquarium.motion.steering import (
     Search,
     Steering,
 )
+from aquarium.motion.table_test import first_allowed
 from aquarium.pose import GX, GZ, POSITION, rotate_y
 from aquarium.tank import DEFAULT_TANK, Tank
 
@@ -846,6 +847,15 @@ class Scheduler:
         sector = heading_sector(self.heading[fish])
         return move_allowed(self.bounds, room, self.scale[fish], sector, candidates)
 
+    def _first_allowed(self, fish: np.ndarray, candidates: np.ndarray,
+                       keys: np.ndarray) -> np.ndarray:
+        """For each of ``fish`` (n,) at its segment end, the candidate (n, W) of greatest
+        ``keys`` (n, W) the tank rule allows (the first of equal keys), -1 where none is:
+        what ``argmax`` over the allowed ones picks, testing only as many as it needs."""
+        room = box_room(self.lower[fish], self.upper[fish], self.origin[fish])
+        return first_allowed(self.bounds.table, self.bounds.n_sectors, room, self.scale[fish],
+                             heading_sector(self.heading[fish]), candidates, keys)
+
     def _choose_random(self, fish: np.ndarray, state: np.ndarray) -> np.ndarray:
         """A random allowed move (n,) for each of ``fish`` (n,) at a segment end in joint
         ``state`` (n,) (speed bin and pitch class: the moves listed there, captured or mirrored,
@@ -864,12 +874,13 @@ class Scheduler:
         scaled = self._uniform(fish, REJECTION_DRAWS) * counts
         draw = scaled.astype(np.int64)
         moves = db.state_moves[first_member + draw]  # (n, REJECTION_DRAWS)
-        ok = self._candidates_allowed(fish, moves)
         # Weighted order (Efraimidis-Spirakis keys u ** (1 / weight), weight 1 / acceptance):
         # the first allowed draw is each one with probability proportional to its weight. The
         # key's uniform is the draw's fractional part, independent of which move it picked.
-        key = np.where(ok, (scaled - draw) ** self.acceptance[moves], -1.0)
+        key = (scaled - draw) ** self.acceptance[moves]
         if self.avoidance is not None and self._clearance_due():
+            ok = self._candidates_allowed(fish, moves)
+            key = np.where(ok, key, -1.0)
             order = np.argsort(-key, axis=1, kind="stable")
             moves = np.take_along_axis(moves, order, axis=1)
             ok = np.take_along_axis(ok, order, axis=1)
@@ -880,11 +891,12 @@ class Scheduler:
                 # allowed draws.
                 chosen[has] = self._clearest(fish[has], np.where(ok[has], moves[has], -1),
                                              state[has])
+            rest = np.flatnonzero(~ok.any(axis=1))
         else:
-            # No clearance test now: only the first in that order is needed (argmax takes the
-            # first of equal keys, as the stable sort does).
-            chosen = moves[np.arange(len(fish)), key.argmax(axis=1)]
-        rest = np.flatnonzero(~ok.any(axis=1))
+            # No clearance test now: only the first allowed in that order is needed (argmax
+            # takes the first of equal keys, as the stable sort does).
+            chosen = self._first_allowed(fish, moves, key)
+            rest = np.flatnonzero(chosen < 0)
         if len(rest):
             chosen[rest] = self._choose_any(fish[rest], state[rest])
         return chosen
@@ -912,13 +924,13 @@ class Scheduler:
         if len(big):
             draw = (self._uniform(fish[big], SEARCH_MOVES) * n_moves[big, None]).astype(np.int64)
             options[big] = self.successors[state[big, None], draw]
-        ok = self._candidates_allowed(fish, np.maximum(options, 0)) & (options >= 0)
         few = np.flatnonzero(small)
         if len(few):
             keys[few] = self._uniform(fish[few], width)
-        keys = np.where(ok, keys, -1.0)
-        allowed = np.where(ok, options, -1)
         if self.avoidance is not None and self._clearance_due():
+            ok = self._candidates_allowed(fish, np.maximum(options, 0)) & (options >= 0)
+            keys = np.where(ok, keys, -1.0)
+            allowed = np.where(ok, options, -1)
             order = np.argsort(-keys, axis=1, kind="stable")
             ranked = np.take_along_axis(allowed, order, axis=1)
             chosen = ranked[:, 0].copy()
@@ -928,7 +940,7 @@ class Scheduler:
                 # over them.
                 chosen[has] = self._clearest(fish[has], ranked[has])
         else:
-            chosen = allowed[np.arange(len(fish)), keys.argmax(axis=1)]  # as in _choose_random
+            chosen = self._first_allowed(fish, options, keys)  # as in _choose_random
         stuck = np.flatnonzero(chosen < 0)
         if len(stuck):
             chosen[stuck] = self._fallback(fish[stuck], state[stuck], options[stuck])

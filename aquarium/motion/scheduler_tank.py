@@ -38,15 +38,21 @@ segment followed by some path fits the room mirrored in y about G.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from aquarium.motion.scheduler_database import (
     SegmentDatabase,
-    move_mirrored,
     move_segment,
+)
+from aquarium.motion.table_test import (
+    EMPTY,
+    LARGEST,
+    QUANTUM_M,
+    ROUNDING_QUANTA,
+    allowed_moves,
 )
 from aquarium.pose import rotate_y, wrap_angle
 
@@ -56,17 +62,6 @@ if TYPE_CHECKING:  # the recovery module builds on this one
 # 2 degree sectors: the box of a point 0.8 m away (a fast fish's whole recovery path) grows by
 # only 2 * 0.8 * sin(0.5 deg) = 1.4 cm, so the conservative test refuses few moves that fit.
 N_SECTORS = 180
-# The table holds whole multiples of this (library metres) in int16: half the bytes of float32
-# for a lookup to read (random lookups into a captured library's table are bound by memory),
-# and +-3.2767 m of range, several times the largest box a library's fish need in a tank.
-QUANTUM_M = 1e-4
-# int16 codes: a path slot the bin does not fill (never fits), and the largest need a box can
-# meet (needs are clipped to LARGEST + 1, which none meets).
-EMPTY = -(2**15)
-LARGEST = 2**15 - 2
-# Slack on the quantised values' float rounding (quanta): the table is rounded down and the
-# needs up by at least this much more than float64 division can err.
-ROUNDING_QUANTA = 1e-6
 
 
 def heading_sector(heading: np.ndarray, n_sectors: int = N_SECTORS) -> np.ndarray:
@@ -133,14 +128,9 @@ class SectorBounds:
 
     table: np.ndarray
     n_sectors: int
-    # The table's rows as single (6 P)-value items: numpy gathers such items in one pass, where
-    # a take along the first axis of the 3-D table copies each row in a loop of its own.
-    items: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self):
-        row = np.dtype((np.void, self.table[0].nbytes))
-        flat = np.ascontiguousarray(self.table).reshape(len(self.table), -1)
-        self.items = flat.view(row).reshape(-1)
+        self.table = np.ascontiguousarray(self.table, dtype=np.int16)
 
 
 def _sector_boxes(points: np.ndarray, pad: np.ndarray, n_sectors: int):
@@ -211,13 +201,6 @@ def box_room(lower: np.ndarray, upper: np.ndarray, start: np.ndarray) -> np.ndar
     return np.concatenate([lower - start, start - upper], axis=1).T
 
 
-def _quantise_up(values: np.ndarray) -> np.ndarray:
-    """int16 codes q with ``q * QUANTUM_M >= values`` (m, float64), clipped into
-    [EMPTY + 1, LARGEST + 1] (the clip only raises a need, or makes it one no box meets)."""
-    q = np.ceil(values * (1 / QUANTUM_M) + ROUNDING_QUANTA)
-    return np.clip(q, EMPTY + 1, LARGEST + 1).astype(np.int16)
-
-
 def move_allowed(
     bounds: SectorBounds,
     room: np.ndarray,
@@ -232,45 +215,17 @@ def move_allowed(
     room : (6, n) float64 from :func:`box_room` for n start states.
     scale : (n,) fish body length over the library's (positive).
     sector : (n,) int64 start heading sectors (:func:`heading_sector`).
-    move : (n,) or (n, W) int64 moves: one or W candidates per state.
+    move : (n,) or (n, W) int64 moves (>= 0): one or W candidates per state.
 
-    Returns bool, shaped like ``move``: some recovery path's box (segment included) fits.
-    ``scale * QUANTUM_M * box >= room`` is tested as ``box >= room / scale`` with the right side
-    quantised up (still conservative, and no product per candidate). Candidates of one state share
-    its room and sector by broadcasting; a mirrored candidate tests the captured segment's boxes
+    Returns bool, shaped like ``move``: some recovery path's box (segment included) fits
+    (:func:`aquarium.motion.table_test.allowed_moves`). ``scale * QUANTUM_M * box >= room`` is
+    tested as ``box >= room / scale`` with the right side quantised up (still conservative,
+    and no product per candidate); a mirrored candidate tests the captured segment's boxes
     against the room mirrored in y (rows 1 and 4 swapped, see the module docstring).
     """
-    n = len(sector)
-    trailing = (1,) * (move.ndim - 1)
-    column = move_segment(move) * bounds.n_sectors + sector.reshape(n, *trailing)
-    n_paths = bounds.table.shape[-1]
-    boxes = np.take(bounds.items, column).view(bounds.table.dtype).reshape(
-        *column.shape, 6, n_paths)  # (n, ..., 6, P)
-    # Each state's need as captured and as mirrored, side by side as 12-byte items (2 n,);
-    # each candidate gathers its own in one pass (a broadcast np.where over the candidates'
-    # rows cost three times as much).
-    need = _quantise_up(room / scale).T  # (n, 6)
-    pair = np.stack([need, need[:, _MIRRORED_ROWS]], axis=1)  # (n, 2, 6)
-    which = np.arange(0, 2 * n, 2).reshape(n, *trailing) + move_mirrored(move)
-    need = np.take(pair.view(_NEED_ITEM).reshape(2 * n), which).view(np.int16)
-    fits = boxes >= need.reshape(*which.shape, 6, 1)  # (n, ..., 6, P)
-    word = _WORDS.get(n_paths)
-    if word is None:
-        return fits.all(axis=-2).any(axis=-1)
-    # A row's P booleans are one P-byte word: the six rows' words ANDed say which paths fit
-    # on every face, and "any path fits" is a non-zero word (numpy reduces short axes slowly).
-    words = fits.view(word)[..., 0]  # (n, ..., 6)
-    every = words[..., 0] & words[..., 1]
-    for row in range(2, 6):
-        every &= words[..., row]
-    return every != 0
-
-
-# The room's rows as a mirrored candidate meets them: y's lower and upper faces swapped.
-_MIRRORED_ROWS = np.array([0, 4, 2, 3, 1, 5])
-_WORDS = {1: np.uint8, 2: np.uint16, 4: np.uint32, 8: np.uint64}
-# A state's six int16 needs as one item.
-_NEED_ITEM = np.dtype((np.void, 12))
+    moves = move.reshape(len(sector), -1)
+    return allowed_moves(bounds.table, bounds.n_sectors, room, scale, sector,
+                         moves).reshape(move.shape)
 
 
 @dataclass(frozen=True)
