@@ -109,7 +109,13 @@ class CollisionResponse:
         i, j = self._pairs(where, positions, body_length, frame)
         if not len(i):
             return none
-        fish, back = np.unique(np.concatenate([i, j]), return_inverse=True)
+        # np.unique's fish and inverse, by counting (its sort cost more than the rest of a
+        # frame's pushes in a crowd of thousands).
+        ends = np.concatenate([i, j])
+        fish = np.flatnonzero(np.bincount(ends, minlength=len(positions)))
+        place = np.empty(len(positions), dtype=np.int64)
+        place[fish] = np.arange(len(fish))
+        back = place[ends]
         caps, pads, valid = self.plans(where, fish)
         a, b = back[: len(i)], back[len(i):]
         # Plans' boxes first: most candidate pairs do not come near within the horizon.

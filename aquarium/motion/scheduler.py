@@ -564,9 +564,9 @@ class Scheduler:
                 self.scale[unknown],
             )
         # (less a nanometre, so that rounding never takes the end just outside)
-        slack_low = np.nan_to_num(self._end_slack_low[fish] - 1e-9, nan=0.0)
-        slack_high = np.where(np.isnan(self._end_slack_low[fish]), 0.0,
-                              self._end_slack_high[fish] - 1e-9)
+        found = ~np.isnan(self._end_slack_low[fish])
+        slack_low = np.where(found, self._end_slack_low[fish] - 1e-9, 0.0)
+        slack_high = np.where(found, self._end_slack_high[fish] - 1e-9, 0.0)
         least = np.minimum(np.maximum(least, -slack_low), 0.0)
         most = np.maximum(np.minimum(most, slack_high), 0.0)
         return least, most
