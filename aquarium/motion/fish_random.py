@@ -11,6 +11,7 @@ the seed, its uid and how many numbers it has drawn: counter-based, vectorised o
 from __future__ import annotations
 
 import numpy as np
+from numba import int64, njit, uint64
 
 GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -32,9 +33,18 @@ def stream_keys(seed: int, uid: np.ndarray) -> np.ndarray:
     return mix64(base + np.atleast_1d(np.asarray(uid, dtype=np.uint64)) * GOLDEN)
 
 
-def uniform(keys: np.ndarray, counter: np.ndarray, n: int) -> np.ndarray:
+@njit((uint64[:], uint64[:], int64), cache=True)
+def uniform(keys, counter, n):
     """(len(keys), n) float64 in [0, 1): draws ``counter .. counter + n - 1`` (counter (len(keys),)
-    uint64) of each stream; the caller advances its counters by ``n``."""
-    c = counter[:, None] + np.arange(n, dtype=np.uint64)[None, :]
-    words = mix64(keys[:, None] + c * GOLDEN)
-    return (words >> np.uint64(11)).astype(np.float64) * _TO_UNIT
+    uint64) of each stream; the caller advances its counters by ``n``. Compiled (numba): the
+    scheduler draws for hundreds of fish a frame, and :func:`mix64` over their (n,) words
+    was a dozen numpy passes; the words are the same."""
+    out = np.empty((len(keys), n))
+    for f in range(len(keys)):
+        for c in range(n):
+            x = keys[f] + (counter[f] + np.uint64(c)) * GOLDEN
+            x = (x ^ (x >> np.uint64(30))) * _M1
+            x = (x ^ (x >> np.uint64(27))) * _M2
+            x = x ^ (x >> np.uint64(31))
+            out[f, c] = float(x >> np.uint64(11)) * _TO_UNIT
+    return out
