@@ -49,6 +49,7 @@ from aquarium.motion.contact_sweeps import (
     contact_sweep,
     planned_gaps,
 )
+from aquarium.motion.pair_finding import boxes_meet, near_pairs
 from aquarium.motion.scheduler_database import SegmentDatabase
 
 # Planned frames looked ahead (0.2 s at 30 fps): the nudges start a few frames before a
@@ -121,8 +122,7 @@ class CollisionResponse:
         # Plans' boxes first: most candidate pairs do not come near within the horizon.
         clear = CLEARANCE_BL * (body_length[i] + body_length[j]) / 2
         lo, hi = capsule_box(caps, pads, valid)
-        meet = np.all((lo[a] <= hi[b] + clear[:, None]) & (lo[b] <= hi[a] + clear[:, None]),
-                      axis=1)
+        meet = boxes_meet(lo, hi, a, b, clear)
         a, b, clear = a[meet], b[meet], clear[meet]
         if not len(a):
             return none
@@ -248,14 +248,11 @@ class CollisionResponse:
         k = len(positions)
         if k > ALL_PAIRS_MAX:
             return self._crowd_pairs(where, positions, frame)
-        i, j = np.triu_indices(k, 1)
         # A fish's capsules stay within reach of its G over the horizon (each frame's capsules
         # within reach of that frame's G, which moves at most max_step a frame).
         reach = where.scale * (self.avoidance.reach + HORIZON * self.max_step) + (
             CLEARANCE_BL * body_length)
-        d = positions[i] - positions[j]
-        near = np.einsum("pi,pi->p", d, d) < (reach[i] + reach[j]) ** 2
-        return i[near], j[near]
+        return near_pairs(positions, reach)
 
     def _crowd_pairs(self, where: Placements, positions: np.ndarray, frame: int):
         k = len(positions)
