@@ -18,7 +18,7 @@ from aquarium.motion.graph import PITCH_JUMP_MAX_RAD, build_graph
 from aquarium.motion.library import Segment, SegmentLibrary
 from aquarium.motion.scheduler import Scheduler
 from aquarium.motion.scheduler_database import move_flip, move_segment
-from aquarium.motion.scheduler_recovery import _path_slack, recovery_move
+from aquarium.motion.scheduler_recovery import _fitting_paths, _path_slack, recovery_move
 from aquarium.motion.scheduler_tank import end_state
 from aquarium.motion.synthetic_library import swum_library
 from aquarium.pose import POSITION, RY, RZ, rotate_y, wrap_angle
@@ -236,3 +236,9 @@ def test_recovery_path_extents_from_the_rim_equal_those_of_every_point():
     assert paths.rim.shape[2] < paths.points.shape[2]
     np.testing.assert_allclose(slack_low, low - lower[:, None], rtol=0, atol=1e-12)
     np.testing.assert_allclose(slack_high, upper[:, None] - high, rtol=0, atol=1e-12)
+    # A filled slot fits where its room is >= 0 on all six faces.
+    fits = _fitting_paths(paths, lower, upper, start, heading, state, scale)[2]
+    expected = (np.all(low >= lower[:, None], axis=-1) & np.all(high <= upper[:, None], axis=-1)
+                & (paths.first[state] >= 0))
+    assert 0 < expected.sum() < expected.size
+    np.testing.assert_array_equal(fits, expected)

@@ -46,6 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aquarium.motion.recovery_room import path_room
 from aquarium.motion.scheduler_database import (
     SegmentDatabase,
     move_flip,
@@ -654,26 +655,14 @@ def recovery_slack(
 def _fitting_paths(paths, lower, upper, start, heading, state, scale):
     """:func:`_path_slack` and (n, P) bool: the state's recovery paths (filled slots) that
     fit inside the box."""
-    slack_low, slack_high = _path_slack(paths, lower, upper, start, heading, state, scale)
-    fits = np.all((slack_low >= 0) & (slack_high >= 0), axis=-1) & (paths.first[state] >= 0)
-    return slack_low, slack_high, fits
+    return path_room(paths.rim, paths.rim_radius, paths.height, paths.first, lower, upper,
+                     start, np.cos(heading), np.sin(heading), state, scale)
 
 
 def _path_slack(paths, lower, upper, start, heading, state, scale):
     """Room (n, P, 3), (n, P, 3) m between each recovery path of ``state`` placed at
     ``start`` and ``heading`` and the box's lower and upper faces (negative: outside)."""
-    cos, sin = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
-    rim, radius = paths.rim[state], paths.rim_radius[state]  # (n, P, R, 2), (n, P, R)
-    # rotate_y's x and z of the rim's centres.
-    x = cos * rim[..., 0] + sin * rim[..., 1]
-    z = cos * rim[..., 1] - sin * rim[..., 0]
-    height = paths.height[state]  # (n, P, 2)
-    low = np.stack([(x - radius).min(axis=2), height[..., 0], (z - radius).min(axis=2)], axis=-1)
-    high = np.stack([(x + radius).max(axis=2), height[..., 1], (z + radius).max(axis=2)],
-                    axis=-1)
-    s = scale[:, None, None]
-    return (s * low + start[:, None, :]) - lower[:, None, :], upper[:, None, :] - (
-        s * high + start[:, None, :])
+    return _fitting_paths(paths, lower, upper, start, heading, state, scale)[:2]
 
 
 def fits_exactly(
