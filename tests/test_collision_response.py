@@ -92,10 +92,7 @@ def test_a_pair_is_parted_along_its_gap_and_the_bigger_fish_gives_way_less():
     s = _side_by_side(lengths)
     response = s.response
     where = s.placements()
-    caps = response.avoidance.placed_capsules(
-        where.row[:, None], where.origin[:, None, None], where.cos[:, None, None],
-        where.sin[:, None, None], where.scale[:, None, None], where.flip[:, None, None])[:, 0]
-    pads = response.avoidance.pad[where.row] * where.scale[:, None]
+    caps, pads = (a[:, 0] for a in response.plans(where, np.arange(2))[:2])
     # Fish 1 beside fish 0 along +z, its capsules' lowest z 5 mm above fish 0's highest:
     # inside the clearance (CLEARANCE_BL of the mean length, 9 mm), not yet overlapping.
     clear = CLEARANCE_BL * lengths.mean()

@@ -36,8 +36,8 @@ from aquarium.body.skeleton import local_joints, to_world
 from aquarium.motion.body_clearance import HALF_WIDTH_BL
 from aquarium.motion.candidate_gaps import candidate_gaps
 from aquarium.motion.fish_grid import grid_cells, grid_neighbours
+from aquarium.motion.placed_plans import placed_plans
 from aquarium.motion.scheduler_database import SegmentDatabase, move_flip, move_segment
-from aquarium.pose import rotate_y
 
 # Above this many fish avoidance runs on a budget (see the module docstring and the
 # scheduler's crowd rules). In the default tank with fish of 0.2 m the full search costs ~35 ms
@@ -94,7 +94,7 @@ class Avoidance:
         local[:, 3:] = db.poses[:, 3:]
         joints = to_world(local, local_joints(local, db.body_length_m))  # (F, 6, 3) about G
         g = db.poses[:, None, :3]
-        self.points = g + joints[:, list(CAPSULE_JOINTS)]
+        self.points = np.ascontiguousarray(g + joints[:, list(CAPSULE_JOINTS)])
         pads = []
         for first, last in zip(CAPSULE_JOINTS[:-1], CAPSULE_JOINTS[1:], strict=True):
             piece = joints[:, first : last + 1]
@@ -112,13 +112,6 @@ class Avoidance:
         self._grid = None
 
     # -------------------------------------------------------------------------------------
-
-    def placed_capsules(self, rows, origin, cos, sin, scale, flip):
-        """World capsule ends (..., 3, 3) of packed ``rows`` (...) under placements given with
-        a trailing axis of one (origin (..., 1, 3), the others (..., 1))."""
-        placed = rotate_y(self.points[rows], cos, sin)
-        placed[..., 1] *= flip
-        return origin + scale[..., None] * placed
 
     def neighbours(self, fish: np.ndarray, where: Placements, positions: np.ndarray,
                    frame: int, max_step: float) -> np.ndarray:
@@ -200,24 +193,29 @@ class Avoidance:
         shown = first_frame + m  # the candidate's frames, m frames from now
         crow = db.offset[seg][..., None] + np.minimum(shown, length[..., None] - 1)  # (n, W, H)
         cvalid = (shown < length[..., None]) & (moves >= 0)[..., None]
-        c = self.placed_capsules(crow, start[:, None, None, None], cos[:, None, None, None],
-                                 sin[:, None, None, None], scale[:, None, None, None],
-                                 flip[..., None, None])  # (n, W, H, 3, 3)
-        cpad = self.pad[crow] * scale[:, None, None, None]  # (n, W, H, 2)
+        margin = np.zeros(n) if margin is None else margin
+        # The candidates (n W plans) and the neighbours' plans (n M), each with its box (the
+        # candidates' grown by the margin).
+        c, cpad, c_lo, c_hi = placed_plans(
+            self.points, self.pad, crow.reshape(n * w, h), cvalid.reshape(n * w, h),
+            np.repeat(start, w, axis=0), np.repeat(cos, w), np.repeat(sin, w),
+            np.repeat(scale, w), flip.reshape(-1), np.repeat(margin, w))
+        c, cpad = c.reshape(n, w, h, 3, 3), cpad.reshape(n, w, h, 2)
+        c_lo, c_hi = c_lo.reshape(n, w, 3), c_hi.reshape(n, w, 3)
+        mm = j.shape[1]
         jrow = where.row[j][..., None] + m  # (n, M, H)
         jvalid = (jrow < where.end_row[j][..., None]) & (neighbours >= 0)[..., None]
         jrow = np.minimum(jrow, where.end_row[j][..., None] - 1)
-        scale_j = where.scale[j][..., None, None]
-        o = self.placed_capsules(jrow, where.origin[j][:, :, None, None],
-                                 where.cos[j][..., None, None], where.sin[j][..., None, None],
-                                 scale_j, where.flip[j][..., None, None])  # (n, M, H, 3, 3)
-        opad = self.pad[jrow] * scale_j  # (n, M, H, 2)
+        jj = j.reshape(-1)
+        o, opad, o_lo, o_hi = placed_plans(
+            self.points, self.pad, jrow.reshape(n * mm, h), jvalid.reshape(n * mm, h),
+            where.origin[jj], where.cos[jj], where.sin[jj], where.scale[jj],
+            where.flip[jj], np.zeros(n * mm))
+        o, opad = o.reshape(n, mm, h, 3, 3), opad.reshape(n, mm, h, 2)
+        o_lo, o_hi = o_lo.reshape(n, mm, 3), o_hi.reshape(n, mm, 3)
         per_frame = np.full((n, w, span), np.inf)
         # Whole-plan boxes first: a candidate and a plan whose boxes (grown by the pads) keep
         # apart cannot meet, and most pairs are such in a tank of a few dozen fish.
-        margin = np.zeros(n) if margin is None else margin
-        c_lo, c_hi = capsule_box(c, cpad + margin[:, None, None, None], cvalid)  # (n, W, 3)
-        o_lo, o_hi = capsule_box(o, opad, jvalid)  # (n, M, 3)
         meet = np.all((c_lo[:, :, None] <= o_hi[:, None]) & (o_lo[:, None] <= c_hi[:, :, None]),
                       axis=-1)  # (n, W, M)
         a, wc, b = np.nonzero(meet)
@@ -237,22 +235,5 @@ def bounding_spheres(points: np.ndarray, pad: np.ndarray):
     axis = points[..., 1:, :] - points[..., :-1, :]
     return ((points[..., 1:, :] + points[..., :-1, :]) / 2,
             np.sqrt(np.einsum("...i,...i->...", axis, axis)) / 2 + pad)
-
-
-def capsule_box(points: np.ndarray, pad: np.ndarray, valid: np.ndarray):
-    """Lower and upper corners (..., 3) of capsule ends ``points`` (..., H, 3, 3) grown by
-    their pads (..., H, 2) over the frames where ``valid`` (..., H); empty boxes where none."""
-    # Each frame's three points are reduced first, elementwise (numpy reduces an axis of
-    # three slowly), so a third of the data is masked and reduced over the frames; rounding is
-    # monotonic, so min(p) - g is min(p - g) to the last bit.
-    grow = np.maximum(pad[..., 0], pad[..., 1])[..., None]  # (..., H, 1)
-    mask = valid[..., None]
-    lo = np.minimum(np.minimum(points[..., 0, :], points[..., 1, :]), points[..., 2, :])
-    hi = np.maximum(np.maximum(points[..., 0, :], points[..., 1, :]), points[..., 2, :])
-    lo -= grow
-    hi += grow
-    lo = np.where(mask, lo, np.inf).min(axis=-2)
-    hi = np.where(mask, hi, -np.inf).max(axis=-2)
-    return lo, hi
 
 

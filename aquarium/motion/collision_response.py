@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aquarium.motion.avoidance import Avoidance, Placements, bounding_spheres, capsule_box
+from aquarium.motion.avoidance import Avoidance, Placements, bounding_spheres
 from aquarium.motion.body_clearance import HALF_WIDTH_BL
 from aquarium.motion.contact_sweeps import (
     NEEDS_JOINTS,
@@ -50,6 +50,7 @@ from aquarium.motion.contact_sweeps import (
     planned_gaps,
 )
 from aquarium.motion.pair_finding import boxes_meet, near_pairs
+from aquarium.motion.placed_plans import placed_plans
 from aquarium.motion.scheduler_database import SegmentDatabase
 
 # Planned frames looked ahead (0.2 s at 30 fps): the nudges start a few frames before a
@@ -117,11 +118,10 @@ class CollisionResponse:
         place = np.empty(len(positions), dtype=np.int64)
         place[fish] = np.arange(len(fish))
         back = place[ends]
-        caps, pads, valid = self.plans(where, fish)
+        caps, pads, valid, lo, hi = self.plans(where, fish)
         a, b = back[: len(i)], back[len(i):]
         # Plans' boxes first: most candidate pairs do not come near within the horizon.
         clear = CLEARANCE_BL * (body_length[i] + body_length[j]) / 2
-        lo, hi = capsule_box(caps, pads, valid)
         meet = boxes_meet(lo, hi, a, b, clear)
         a, b, clear = a[meet], b[meet], clear[meet]
         if not len(a):
@@ -230,17 +230,17 @@ class CollisionResponse:
         return steps * self.max_step * np.asarray(scale)
 
     def plans(self, where: Placements, fish: np.ndarray):
-        """Capsule ends (n, H, 3, 3), pads (n, H, 2) m and validity (n, H) of the planned frames
-        of ``fish`` (n,) from the one shown now."""
+        """Capsule ends (n, H, 3, 3), pads (n, H, 2) m, validity (n, H) and boxes' lower and
+        upper corners (n, 3) m of the planned frames of ``fish`` (n,) from the one shown now."""
         rows = where.row[fish, None] + np.arange(HORIZON)
         end = where.end_row[fish, None]
         valid = rows < end
         rows = np.minimum(rows, end - 1)
-        scale = where.scale[fish, None, None]
-        caps = self.avoidance.placed_capsules(
-            rows, where.origin[fish, None, None, :], where.cos[fish, None, None],
-            where.sin[fish, None, None], scale, where.flip[fish, None, None])
-        return caps, self.avoidance.pad[rows] * scale, valid
+        avoidance = self.avoidance
+        caps, pads, lo, hi = placed_plans(
+            avoidance.points, avoidance.pad, rows, valid, where.origin[fish], where.cos[fish],
+            where.sin[fish], where.scale[fish], where.flip[fish], np.zeros(len(fish)))
+        return caps, pads, valid, lo, hi
 
     def _pairs(self, where: Placements, positions: np.ndarray, body_length: np.ndarray,
                frame: int) -> tuple[np.ndarray, np.ndarray]:

@@ -498,7 +498,7 @@ class Scheduler:
         shown this frame, within the bounds of :meth:`_push_bounds`."""
         if self.n_fish <= RESPONSE_ALL_PAIRS_MAX:
             everyone = np.arange(self.n_fish)
-            caps, _, valid = self.response.plans(self.placements(), everyone)
+            caps, _, valid, _, _ = self.response.plans(self.placements(), everyone)
             shift, through = glass_pushes(caps, valid, self.body_length,
                                           self.database.max_step * self.scale, self.tank)
             fish = np.flatnonzero(np.any(shift != 0, axis=1))
