@@ -42,6 +42,7 @@ from aquarium.motion.graph import SegmentGraph, build_graph
 from aquarium.motion.keep_out import clear_of_boxes
 from aquarium.motion.library import SegmentLibrary
 from aquarium.motion.pose_placement import place_poses
+from aquarium.motion.push_bounds import push_bounds
 from aquarium.motion.scheduler_database import (
     SegmentDatabase,
     build_database,
@@ -75,7 +76,7 @@ from aquarium.motion.steering import (
     Steering,
 )
 from aquarium.motion.table_test import first_allowed
-from aquarium.pose import GX, GZ, POSITION, rotate_y
+from aquarium.pose import GX, GZ, POSITION
 from aquarium.tank import DEFAULT_TANK, Tank
 
 # G keeps this many body lengths off the glass, so the head stays in the water too.
@@ -530,28 +531,6 @@ class Scheduler:
         (the box of the rest's local G, rotated, bounds it), and a recovery path still fits at
         the segment's end: the tank rule's guarantee holds for pushed fish too. Fish not in
         ``contact`` (n,) bool, only nudged, also keep their end off the glass (below)."""
-        response = self.response
-        rows = self._row[fish]
-        low, high = response.remaining_low[rows], response.remaining_high[rows]
-        cos, sin = self.cos[fish], self.sin[fish]
-        centre = rotate_y((low + high) / 2, cos, sin)
-        centre[:, 1] *= self.flip[fish]
-        hx, hy, hz = ((high - low) / 2).T
-        half = np.stack([np.abs(cos) * hx + np.abs(sin) * hz, hy,
-                         np.abs(sin) * hx + np.abs(cos) * hz], axis=1)
-        scale = self.scale[fish, None]
-        origin, end = self.origin[fish], self.next_origin[fish]
-        lower, upper = self.lower[fish], self.upper[fish]
-        least = lower - (origin + scale * (centre - half))
-        most = upper - (origin + scale * (centre + half))
-        # Nudges never take the segment's end within PUSH_WALL_KEEP_BL of a face: nudged to
-        # the glass, fish found no move the tank rule allows there and circled away on
-        # recovery paths, which is not how their source swam. Bodies in contact may come to
-        # CONTACT_WALL_KEEP_BL (two fish by the glass have no other way apart).
-        keep = np.where(contact, CONTACT_WALL_KEEP_BL, PUSH_WALL_KEEP_BL)[:, None] * (
-            self.body_length[fish, None])
-        least = np.maximum(least, lower + keep - end)
-        most = np.minimum(most, upper - keep - end)
         # The room the segment's end has (found once a segment, when the fish is first pushed
         # in it) is what the pushes may use up; at most SLACK_BUDGET fish a frame have it
         # found, the others stay put this frame.
@@ -563,13 +542,17 @@ class Scheduler:
                 self.next_heading[unknown], self.database.move_end_state(self._moves_of(unknown)),
                 self.scale[unknown],
             )
-        # (less a nanometre, so that rounding never takes the end just outside)
-        found = ~np.isnan(self._end_slack_low[fish])
-        slack_low = np.where(found, self._end_slack_low[fish] - 1e-9, 0.0)
-        slack_high = np.where(found, self._end_slack_high[fish] - 1e-9, 0.0)
-        least = np.minimum(np.maximum(least, -slack_low), 0.0)
-        most = np.maximum(np.minimum(most, slack_high), 0.0)
-        return least, most
+        # Nudges never take the segment's end within PUSH_WALL_KEEP_BL of a face: nudged to
+        # the glass, fish found no move the tank rule allows there and circled away on
+        # recovery paths, which is not how their source swam. Bodies in contact may come to
+        # CONTACT_WALL_KEEP_BL (two fish by the glass have no other way apart).
+        keep = np.where(contact, CONTACT_WALL_KEEP_BL, PUSH_WALL_KEEP_BL) * self.body_length[fish]
+        response = self.response
+        return push_bounds(
+            response.remaining_low, response.remaining_high, self._row[fish], self.cos[fish],
+            self.sin[fish], self.flip[fish], self.scale[fish], self.origin[fish],
+            self.next_origin[fish], self.lower[fish], self.upper[fish], keep,
+            self._end_slack_low[fish], self._end_slack_high[fish])
 
     def _check_arrivals(self) -> None:
         self.queues.arrive(self._poses[:, POSITION], self.frame_index)
