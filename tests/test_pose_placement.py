@@ -1,10 +1,14 @@
-"""The compiled pose placement against the placement written out with rotation matrices."""
+"""The compiled placement of poses and body points against the placement written out with
+rotation matrices and the skeleton's own joints."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from aquarium.body.skeleton import joint_positions
 from aquarium.motion.pose_placement import place_poses
+from aquarium.motion.scheduler import Scheduler
+from aquarium.motion.synthetic_library import read_default_library
 from aquarium.pose import rotation_y, wrap_angle
 
 
@@ -32,3 +36,16 @@ def test_poses_are_placed_as_origin_plus_scaled_rotated_mirrored_local_pose(rng)
     np.testing.assert_allclose(wrap_angle(ry - (heading + local[:, 3])), 0.0, atol=1e-12)
     np.testing.assert_array_equal(out[:, 4], flip * local[:, 4])
     np.testing.assert_array_equal(out[:, 5:], local[:, 5:])
+
+
+def test_centrelines_are_the_skeletons_joints_of_the_shown_poses():
+    # The segments' local joints placed like the poses, against the skeleton's own joints of
+    # the poses shown (pushes included): 30 fish of the packaged library, which climb and
+    # dive (mirrored moves change y), in contact often enough to be pushed.
+    s = Scheduler(read_default_library(), 30, seed=4, body_length=0.2)
+    for _ in range(60):
+        s.advance()
+    assert np.any(s.flip < 0)
+    fish = np.arange(30)
+    np.testing.assert_allclose(s._centrelines(fish),
+                               joint_positions(s.poses, s.body_length), rtol=0, atol=1e-12)

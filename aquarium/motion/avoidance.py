@@ -82,8 +82,9 @@ class Avoidance:
 
     Attributes
     ----------
-    points : (F, 3, 3) float64, joints 0, 4 and 7 of every packed frame, in its segment's
-        local frame at library scale (m): the ends of the two capsules.
+    joints : (F, 6, 3) float64, the centreline's joints (0, 2, 3, 4, 5, 7) of every packed
+        frame, in its segment's local frame at library scale (m).
+    points : (F, 3, 3) float64, joints 0, 4 and 7 of them: the ends of the two capsules.
     pad : (F, 2) float64, each capsule's half-width plus its chord's distance to the farthest
         joint it covers (m).
     """
@@ -94,7 +95,8 @@ class Avoidance:
         local[:, 3:] = db.poses[:, 3:]
         joints = to_world(local, local_joints(local, db.body_length_m))  # (F, 6, 3) about G
         g = db.poses[:, None, :3]
-        self.points = np.ascontiguousarray(g + joints[:, list(CAPSULE_JOINTS)])
+        self.joints = np.ascontiguousarray(g + joints)
+        self.points = np.ascontiguousarray(self.joints[:, list(CAPSULE_JOINTS)])
         pads = []
         for first, last in zip(CAPSULE_JOINTS[:-1], CAPSULE_JOINTS[1:], strict=True):
             piece = joints[:, first : last + 1]

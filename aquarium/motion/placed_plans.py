@@ -4,8 +4,9 @@ Avoidance (each chooser's candidate moves and its neighbours' plans) and the col
 response (the plans of the fish it may push) place the capsule ends of a few frames of many
 plans, then bound each plan by a box to find the pairs that may meet. In numpy that was a
 gather, a rotation, a dozen passes for the boxes and arrays of (n, W, H, 3, 3) for each; here
-it is one pass. The arithmetic is numpy's (``pose.rotate_y``, then the mirror, the scale and
-the origin), so the capsules are the same to the last bit.
+it is one pass. The arithmetic is numpy's
+(:func:`aquarium.motion.pose_placement.placed_point`), so the capsules are the same to the
+last bit.
 
 Shapes: ``N`` plans of ``H`` frames; the library's capsule ends ``points`` (F, 3, 3) and pads
 (F, 2) per packed row, in library metres.
@@ -17,6 +18,7 @@ import numpy as np
 from numba import boolean, float64, int64, njit
 
 from aquarium.motion.capsule_geometry import F2, F3
+from aquarium.motion.pose_placement import placed_point
 
 
 @njit((F3, F2, int64[:, :], boolean[:, :], float64[:, :], float64[:], float64[:], float64[:],
@@ -39,10 +41,8 @@ def placed_plans(points, pad, rows, valid, origin, cos, sin, scale, flip, grow):
             pads[f, t, 0] = pad[row, 0] * k
             pads[f, t, 1] = pad[row, 1] * k
             for e in range(3):
-                x, y, z = points[row, e, 0], points[row, e, 1], points[row, e, 2]
-                caps[f, t, e, 0] = origin[f, 0] + k * (c * x + s * z)
-                caps[f, t, e, 1] = origin[f, 1] + k * (y * m)
-                caps[f, t, e, 2] = origin[f, 2] + k * (c * z - s * x)
+                caps[f, t, e, 0], caps[f, t, e, 1], caps[f, t, e, 2] = placed_point(
+                    points, row, e, origin, f, c, s, k, m)
             if valid[f, t]:
                 reach = max(pads[f, t, 0] + grow[f], pads[f, t, 1] + grow[f])
                 for axis in range(3):

@@ -1,9 +1,11 @@
-"""Every fish's shown pose placed in the tank, compiled (numba).
+"""Library frames placed in the tank, compiled (numba): every fish's shown pose, and points
+of its body (capsule ends, the centreline's joints) given in its segment's local frame.
 
-The scheduler runs this for every fish every frame: one pass over the fish, reading each one's
+The scheduler places every fish's pose every frame: one pass over the fish, reading each one's
 library row and writing its placed pose, where numpy needed a gather and a dozen whole-column
 passes (10 000 fish: about 0.3 ms a frame, now a tenth of that). The arithmetic is numpy's,
-in numpy's order, so the poses are the same to the last bit.
+in numpy's order (``pose.rotate_y``, then the mirror, the scale and the origin), so the poses
+are the same to the last bit.
 """
 
 from __future__ import annotations
@@ -11,11 +13,35 @@ from __future__ import annotations
 import numpy as np
 from numba import float64, njit
 
-from aquarium.motion.capsule_geometry import F1, F2, I1
+from aquarium.motion.capsule_geometry import F1, F2, F3, I1
 from aquarium.pose import A0, GX, GY, GZ, RY, RZ
 
 _TURN = 2 * np.pi
 _PER_TURN = 1 / (2 * np.pi)
+
+
+@njit(cache=True, inline="always")
+def placed_point(points, row, e, origin, f, c, s, k, m):
+    """Point e of packed ``row`` of ``points`` (F, E, 3) m at library scale, placed for fish
+    (or plan) f: ``origin[f] + k R_y F p`` with cos / sin ``c``, ``s``, scale ``k`` and flip
+    ``m`` (the y mirror); an (x, y, z) tuple, m."""
+    x, y, z = points[row, e, 0], points[row, e, 1], points[row, e, 2]
+    return (origin[f, 0] + k * (c * x + s * z), origin[f, 1] + k * (y * m),
+            origin[f, 2] + k * (c * z - s * x))
+
+
+@njit((F3, I1, float64[:, :], F1, F1, F1, F1), cache=True)
+def place_points(points, rows, origin, cos, sin, scale, flip):
+    """(n, E, 3) m: the E points of packed ``rows`` (n,) of ``points`` (F, E, 3) placed for n
+    fish at ``origin`` (n, 3) m with heading cos / sin (n,), ``scale`` (n,) and ``flip``
+    (n,) +1 / -1."""
+    n, count = len(rows), points.shape[1]
+    out = np.empty((n, count, 3))
+    for f in range(n):
+        for e in range(count):
+            out[f, e, 0], out[f, e, 1], out[f, e, 2] = placed_point(
+                points, rows[f], e, origin, f, cos[f], sin[f], scale[f], flip[f])
+    return out
 
 
 @njit((F2, I1, F1, F1, F1, F1, F1, F1, float64[:, :], F2), cache=True)

@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from aquarium.body.skeleton import joint_positions
 from aquarium.errors import AquariumError
 from aquarium.motion import fish_random
 from aquarium.motion.avoidance import ALL_PAIRS_MAX, Avoidance, Placements
@@ -41,7 +40,7 @@ from aquarium.motion.glass_push import glass_pushes
 from aquarium.motion.graph import SegmentGraph, build_graph
 from aquarium.motion.keep_out import clear_of_boxes
 from aquarium.motion.library import SegmentLibrary
-from aquarium.motion.pose_placement import place_poses
+from aquarium.motion.pose_placement import place_points, place_poses
 from aquarium.motion.push_bounds import push_bounds
 from aquarium.motion.scheduler_database import (
     SegmentDatabase,
@@ -522,8 +521,11 @@ class Scheduler:
         self._poses[fish, GX : GZ + 1] += shift
 
     def _centrelines(self, fish: np.ndarray) -> np.ndarray:
-        """(n, J, 3) m the centrelines of ``fish`` (n,) as shown now."""
-        return joint_positions(self._poses[fish], self.body_length[fish])
+        """(n, J, 3) m the centrelines of ``fish`` (n,) as shown now: their segments' local
+        joints placed like the poses (the same as ``skeleton.joint_positions`` of the shown
+        poses, up to rounding)."""
+        return place_points(self.response.avoidance.joints, self._row[fish], self.origin[fish],
+                            self.cos[fish], self.sin[fish], self.scale[fish], self.flip[fish])
 
     def _push_bounds(self, fish: np.ndarray, contact: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The least and greatest shift (n, 3), (n, 3) m each of ``fish`` (n,) may be pushed by
