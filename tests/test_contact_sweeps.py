@@ -13,8 +13,11 @@ from aquarium.motion.contact_sweeps import (
     NO_CONTACT,
     PARTED,
     body_sweep,
+    clamped,
     contact_sweep,
+    first_pushed,
     planned_gaps,
+    retested,
 )
 
 
@@ -141,3 +144,22 @@ def test_body_sweep_parts_overlapping_bodies_along_their_closest_points(rng):
         np.testing.assert_allclose(np.linalg.norm(shift[1]), 0.01, atol=1e-15)
         back = joints[1] - shift[1] / 0.01 * dist
         assert centreline_distance(back, joints[0]) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_sweep_bookkeeping_matches_numpy(rng):
+    shift = np.where(rng.random((80, 3)) < 0.5, rng.normal(0, 0.01, (80, 3)), 0.0)
+    shift[:10] = 0.0
+    known = rng.random(80) < 0.3
+    np.testing.assert_array_equal(first_pushed(shift, known),
+                                  np.flatnonzero(~known & np.any(shift != 0, axis=1)))
+    least, most = -rng.uniform(0, 0.01, (80, 3)), rng.uniform(0, 0.01, (80, 3))
+    np.testing.assert_array_equal(clamped(shift, least, most), np.clip(shift, least, most))
+    after = shift.copy()
+    after[rng.random(80) < 0.2] += 0.001
+    a, b = rng.integers(0, 80, 300), rng.integers(0, 80, 300)
+    short = np.sort(rng.choice(300, 20, replace=False))
+    moved = np.any(after != shift, axis=1)
+    expected = moved[a] | moved[b]
+    expected[short] = True
+    assert 0 < expected.sum() < len(expected)
+    np.testing.assert_array_equal(retested(shift, after, a, b, short), np.flatnonzero(expected))

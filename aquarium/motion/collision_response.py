@@ -46,8 +46,11 @@ from aquarium.motion.contact_sweeps import (
     NEEDS_JOINTS,
     PARTED,
     body_sweep,
+    clamped,
     contact_sweep,
+    first_pushed,
     planned_gaps,
+    retested,
 )
 from aquarium.motion.pair_finding import boxes_meet, near_pairs
 from aquarium.motion.placed_plans import placed_plans
@@ -194,7 +197,7 @@ class CollisionResponse:
         room = need - touch
         joints = np.zeros((0, 0, 3))  # found when first needed
         overlapping = len(a)
-        active = np.arange(len(a))  # the pairs whose answer can change (_retested)
+        active = np.arange(len(a))  # the pairs whose answer can change (retested)
         last_depth = np.inf
         for sweep in range(EXACT_SWEEPS + LAST_SWEEPS):
             cap = limit if sweep < EXACT_SWEEPS else limit + last
@@ -217,7 +220,7 @@ class CollisionResponse:
                 break
             last_depth = depth
             parted = clamp(parted)
-            active = _retested(shift, parted, a, b, short)
+            active = retested(shift, parted, a, b, short)
             shift = parted
         return shift
 
@@ -284,13 +287,12 @@ class _Clamp:
     def __call__(self, shift: np.ndarray, contact: np.ndarray | None = None) -> np.ndarray:
         if self.bounds is None:
             return shift
-        new = np.flatnonzero(~self.known & np.any(shift != 0, axis=1))
+        new = first_pushed(shift, self.known)
         if len(new):
             touching = np.ones(len(new), dtype=bool) if contact is None else contact[new]
             self.least[new], self.most[new] = self.bounds(self.fish[new], touching)
             self.known[new] = True
-        # (minimum of maximum: np.clip's values, at a fraction of its cost on small arrays)
-        return np.minimum(np.maximum(shift, self.least), self.most)
+        return clamped(shift, self.least, self.most)
 
 
 def _share(lengths: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -314,27 +316,15 @@ def _contact_sweeps(shift, bodies, a, b, clear, share_a, limit, clamp):
     sweeps: a fish pushed off one body may be pushed into another, so what is still closer
     than ``clear`` (P,) m after the shifts so far is parted again, ``share_a`` (P,) of it
     moving a, each fish's shift held to ``limit`` (n,) m and its bounds (``clamp``)."""
-    active = np.arange(len(a))  # the pairs whose answer can change (_retested)
+    active = np.arange(len(a))  # the pairs whose answer can change (retested)
     for _ in range(CONTACT_SWEEPS):
         parted, short = contact_sweep(shift, a, b, clear, share_a, active, *bodies, limit)
         if not len(short):
             break
         parted = clamp(parted)
-        active = _retested(shift, parted, a, b, short)
+        active = retested(shift, parted, a, b, short)
         shift = parted
     return shift
-
-
-def _retested(before: np.ndarray, shift: np.ndarray, a: np.ndarray, b: np.ndarray,
-              short: np.ndarray) -> np.ndarray:
-    """The pairs (sorted indices into ``a``, ``b`` (P,)) a sweep must test again, after one
-    that took the fish's shifts from ``before`` to ``shift`` (n, 3): those with a fish whose
-    shift changed, and the pairs ``short`` of their distance. Any other pair would be found
-    as it was, parting nothing."""
-    moved = np.any(shift != before, axis=1)
-    retest = moved[a] | moved[b]
-    retest[short] = True
-    return np.flatnonzero(retest)
 
 
 def limited(shift: np.ndarray, limit: np.ndarray) -> np.ndarray:

@@ -215,3 +215,48 @@ def body_sweep(shift, a, b, gap, room, need, touch, share, active, centre, radiu
         return ALL_CLEAR, shift, nothing, overlapping, depth
     return (PARTED, _apply(shift, a, b, parts[:m], share, rows[:m], limit), rows[:m],
             overlapping, depth)
+
+
+# The sweeps' bookkeeping between kernel calls (a few dozen a frame in a crowd, each a handful
+# of numpy calls on small arrays before).
+
+
+@njit((F2, boolean[::1]), cache=True)
+def first_pushed(shift, known):
+    """(m,) int64 the fish whose ``shift`` (n, 3) m is not zero and whose bounds are not
+    ``known`` (n,) yet, in order."""
+    found = np.empty(len(shift), dtype=np.int64)
+    m = 0
+    for f in range(len(shift)):
+        if not known[f] and (shift[f, 0] != 0 or shift[f, 1] != 0 or shift[f, 2] != 0):
+            found[m] = f
+            m += 1
+    return found[:m]
+
+
+@njit((F2, F2, F2), cache=True)
+def clamped(shift, least, most):
+    """``shift`` (n, 3) m held within [least, most] (n, 3) m: np.clip's values."""
+    out = np.empty_like(shift)
+    for f in range(len(shift)):
+        for axis in range(3):
+            out[f, axis] = min(max(shift[f, axis], least[f, axis]), most[f, axis])
+    return out
+
+
+@njit((F2, F2, I1, I1, I1), cache=True)
+def retested(before, shift, a, b, short):
+    """The pairs (sorted indices into ``a``, ``b`` (P,)) a sweep must test again, after one
+    that took the fish's shifts from ``before`` to ``shift`` (n, 3) m: those with a fish whose
+    shift changed, and the pairs ``short`` of their distance. Any other pair would be found
+    as it was, parting nothing."""
+    moved = np.empty(len(shift), dtype=np.bool_)
+    for f in range(len(shift)):
+        moved[f] = (shift[f, 0] != before[f, 0] or shift[f, 1] != before[f, 1]
+                    or shift[f, 2] != before[f, 2])
+    again = np.empty(len(a), dtype=np.bool_)
+    for k in range(len(a)):
+        again[k] = moved[a[k]] or moved[b[k]]
+    for k in short:
+        again[k] = True
+    return np.flatnonzero(again)
