@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+import time
+
 import pytest
 
 from aquarium.cli import main
+from aquarium.commands._notice import first_start_notice
 
 
 @pytest.mark.parametrize(
@@ -35,3 +40,24 @@ def test_help_lists_every_command(capsys):
     out = capsys.readouterr().out
     for name in ("render", "model", "swim", "segment", "synth"):
         assert name in out
+
+
+def test_building_the_command_line_compiles_nothing():
+    # `aquarium --help` and every command's parser stay quick: the motion's kernels are
+    # imported (and, the first time, compiled) only by the commands that run them.
+    code = ("import sys; from aquarium.cli import build_parser; build_parser(); "
+            "print('numba' in sys.modules, 'aquarium.motion.scheduler' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.split() == ["False", "False"]
+
+
+def test_a_slow_start_says_why_and_a_quick_one_says_nothing(capsys):
+    # The block outlasts the notice's delay tenfold, so the timer has long fired.
+    with first_start_notice(after_s=0.05, message="compiling"):
+        time.sleep(0.5)
+    assert capsys.readouterr().err == "compiling\n"
+    with first_start_notice(after_s=0.2, message="compiling"):
+        pass
+    time.sleep(0.4)  # past the delay: a timer not cancelled would have printed by now
+    assert capsys.readouterr().err == ""

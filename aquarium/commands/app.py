@@ -20,6 +20,7 @@ from aquarium.commands._args import (
 )
 from aquarium.commands._args import scene as parse_scene
 from aquarium.commands._args import size as parse_size
+from aquarium.commands._notice import first_start_notice
 from aquarium.errors import AquariumError
 from aquarium.fileio import check_writable
 
@@ -63,7 +64,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def options_from(args: argparse.Namespace):
     """The checked :class:`~aquarium.app.aquarium_app.AppOptions` of ``args``."""
-    from aquarium.app.aquarium_app import AppOptions
+    with first_start_notice():
+        from aquarium.app.aquarium_app import AppOptions
     from aquarium.motion.library import read_library
     from aquarium.motion.synthetic_library import DEFAULT_LIBRARY_ASSET, read_default_library
 

@@ -14,6 +14,7 @@ import sys
 
 from aquarium.commands import _args
 from aquarium.commands._args import in_range, parse_option
+from aquarium.commands._notice import first_start_notice
 from aquarium.errors import AquariumError
 from aquarium.fileio import check_writable
 
@@ -101,7 +102,8 @@ def _options(args: argparse.Namespace) -> dict:
         raise AquariumError("--fps: only for --swimmer (scheduled and recorded fish move at "
                             "their own frame rate)")
     if args.poses is not None:
-        from aquarium.motion.source import RecordedMotion
+        with first_start_notice():
+            from aquarium.motion.source import RecordedMotion
 
         options["motion"] = RecordedMotion.read(args.poses, options["fish_length"])
         if args.frames is None and options["video"]:
@@ -130,7 +132,8 @@ def _motion(args: argparse.Namespace, options: dict):
     """The fish's motion source (None for an empty tank), built before any GL work."""
     if not options["fish"]:
         return None
-    from aquarium.motion.source import ScheduledMotion, SwimmerMotion
+    with first_start_notice():
+        from aquarium.motion.source import ScheduledMotion, SwimmerMotion
 
     if args.swimmer:
         from aquarium.swimmer.swimmer import Swimmer

@@ -13,11 +13,11 @@ import sys
 import numpy as np
 
 from aquarium.commands import _args
+from aquarium.commands._notice import first_start_notice
 from aquarium.errors import AquariumError
 from aquarium.fileio import check_writable
 from aquarium.motion.library import read_library
-from aquarium.motion.scheduler import Scheduler
-from aquarium.motion.steering import PLANNERS
+from aquarium.motion.planners import PLANNERS
 from aquarium.motion.synthetic_library import DEFAULT_LIBRARY_ASSET, read_default_library
 from aquarium.pose import write_poses
 from aquarium.tank import Tank
@@ -64,6 +64,8 @@ def register(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     check_writable(args.out)
+    with first_start_notice():
+        from aquarium.motion.scheduler import Scheduler
     library = read_library(args.library) if args.library is not None else read_default_library()
     tank = Tank(*args.tank)
     points = parse_points(args.control_points) if args.control_points is not None else None

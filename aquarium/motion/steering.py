@@ -35,12 +35,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aquarium.motion.planners import PLANNERS
 from aquarium.motion.scheduler_database import move_flip, move_segment
 from aquarium.motion.scheduler_tank import TankRule, end_state
 from aquarium.motion.steering_climb import ClimbTable
 from aquarium.pose import POSITION, RY, rotate_y, wrap_angle
 
-PLANNERS = ("lookahead", "greedy")
 # Six moves (about 100 frames) span a climb of 0.2 m (the default library's climbs are 4.2 cm
 # a move at most). Measured (fidelity's depth trials, seeds 3, 6, 9, mean frames up or down /
 # level): 3 -> 150.0 / 57.9, 4 -> 143.4, 6 -> 140.9 / 57.2, 8 -> 139.4 (with the climb table).
