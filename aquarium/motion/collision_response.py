@@ -114,8 +114,7 @@ class CollisionResponse:
         i, j = self._pairs(where, positions, body_length, frame)
         if not len(i):
             return none
-        # np.unique's fish and inverse, by counting (its sort cost more than the rest of a
-        # frame's pushes in a crowd of thousands).
+        # np.unique's fish and inverse, by counting (its sort was a tenth of a crowd's pushes).
         ends = np.concatenate([i, j])
         fish = np.flatnonzero(np.bincount(ends, minlength=len(positions)))
         place = np.empty(len(positions), dtype=np.int64)

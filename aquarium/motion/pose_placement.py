@@ -3,7 +3,7 @@ of its body (capsule ends, the centreline's joints) given in its segment's local
 
 The scheduler places every fish's pose every frame: one pass over the fish, reading each one's
 library row and writing its placed pose, where numpy needed a gather and a dozen whole-column
-passes (10 000 fish: about 0.3 ms a frame, now a tenth of that). The arithmetic is numpy's,
+passes (10 000 fish: 0.24 ms a frame, now a quarter of that). The arithmetic is numpy's,
 in numpy's order (``pose.rotate_y``, then the mirror, the scale and the origin), so the poses
 are the same to the last bit.
 """
