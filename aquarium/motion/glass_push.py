@@ -23,8 +23,10 @@ guarantee holds) and applies it before the pushes between fish, which then see i
 from __future__ import annotations
 
 import numpy as np
+from numba import boolean, njit
 
 from aquarium.motion.body_clearance import HALF_WIDTH_BL
+from aquarium.motion.capsule_geometry import F1, F4
 from aquarium.motion.collision_response import GLASS_STEPS, limited
 from aquarium.tank import Tank
 
@@ -38,17 +40,35 @@ def glass_pushes(caps: np.ndarray, valid: np.ndarray, body_length: np.ndarray,
     one shown first), ``valid`` (n, H) where the plan knows the frame; ``body_length`` (n,) m,
     ``step`` (n,) m the library's largest step at each fish's scale.
     """
-    skin = HALF_WIDTH_BL * body_length[:, None, None]  # (n, 1, 1)
-    points = caps[:, :, 0], caps[:, :, 1], caps[:, :, 2]  # (n, H, 3) each
-    # Elementwise over the three ends (numpy reduces a short axis slowly).
-    lowest = np.minimum(np.minimum(points[0], points[1]), points[2])
-    highest = np.maximum(np.maximum(points[0], points[1]), points[2])
-    below = np.maximum(tank.lower + skin - lowest, 0.0)  # (n, H, 3) m under each lower face
-    above = np.maximum(highest - (tank.upper - skin), 0.0)
-    below[~valid] = 0.0
-    above[~valid] = 0.0
-    # Clearing the excess at frame m by then takes excess / (m + 1) a frame from now.
-    frames = np.arange(1, caps.shape[1] + 1)[None, :, None]
-    shift = (below / frames).max(axis=1) - (above / frames).max(axis=1)
-    through = np.any((below[:, 0] > 0) | (above[:, 0] > 0), axis=1)
+    shift, through = _glass_excess(caps, valid, HALF_WIDTH_BL * body_length,
+                                   np.asarray(tank.lower, dtype=np.float64),
+                                   np.asarray(tank.upper, dtype=np.float64))
     return limited(shift, GLASS_STEPS * step), through
+
+
+@njit((F4, boolean[:, ::1], F1, F1, F1), cache=True)
+def _glass_excess(caps, valid, skin, lower, upper):
+    """The rate (n, 3) m a frame that clears each fish's deepest excess past the tank's faces
+    (shrunk by its ``skin`` (n,) m) by the frame it happens (an excess m frames on, in frame m
+    + 1 counting from 1, clears at excess / (m + 1) a frame): up off the lower faces, less
+    down off the upper ones; and whether the fish is through a face now (n,) bool. Compiled
+    (numba): numpy's dozen passes over (n, H, 3) arrays were most of this pass's time."""
+    n, horizon = valid.shape
+    shift = np.zeros((n, 3))
+    through = np.zeros(n, dtype=np.bool_)
+    for f in range(n):
+        for axis in range(3):
+            rise = fall = 0.0
+            for t in range(horizon):
+                if not valid[f, t]:
+                    continue
+                lowest = min(min(caps[f, t, 0, axis], caps[f, t, 1, axis]), caps[f, t, 2, axis])
+                highest = max(max(caps[f, t, 0, axis], caps[f, t, 1, axis]), caps[f, t, 2, axis])
+                below = max((lower[axis] + skin[f]) - lowest, 0.0)
+                above = max(highest - (upper[axis] - skin[f]), 0.0)
+                rise = max(rise, below / (t + 1))
+                fall = max(fall, above / (t + 1))
+                if t == 0 and (below > 0 or above > 0):
+                    through[f] = True
+            shift[f, axis] = rise - fall
+    return shift, through
