@@ -8,8 +8,6 @@ import argparse
 
 from aquarium.commands._args import add_video_pair
 from aquarium.errors import AquariumError
-from aquarium.extract.calibration import Calibration, view_from_rectangle, write_calibration
-from aquarium.extract.video import VideoReader
 from aquarium.fileio import check_writable
 from aquarium.tank import Tank
 
@@ -52,6 +50,11 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    # The extractor's package (OpenCV, scipy) is imported here so that the command line's
+    # parsers stay quick.
+    from aquarium.extract.calibration import Calibration, view_from_rectangle, write_calibration
+    from aquarium.extract.video import VideoReader
+
     check_writable(args.out)
     if (args.side is None) != (args.side_rect is None):
         raise AquariumError("--side and --side-rect: give both or neither")

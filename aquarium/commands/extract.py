@@ -14,9 +14,6 @@ from tqdm import tqdm
 from aquarium.body.shape_file import shape_path_for, write_shape
 from aquarium.commands._args import add_video_pair, non_negative_int, positive_int
 from aquarium.errors import AquariumError
-from aquarium.extract import extract_poses, read_calibration
-from aquarium.extract.overlay import overlay_frames
-from aquarium.extract.video import VideoReader
 from aquarium.fileio import check_writable
 from aquarium.media import video_writer
 from aquarium.motion.library import write_library
@@ -58,6 +55,11 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    # The extractor (OpenCV, scipy) is imported here so that the command line's parsers stay
+    # quick.
+    from aquarium.extract import extract_poses, read_calibration
+    from aquarium.extract.video import VideoReader
+
     outputs = [args.out, shape_path_for(args.out), args.overlay, args.library]
     for path in outputs:
         if path is not None:
@@ -146,6 +148,9 @@ def summary(extraction, seconds: float) -> str:
 
 def write_overlay(path, top, side, calibration, extraction, start: int) -> None:
     """Both views side by side with the fit drawn on them, frames ``start`` on."""
+    from aquarium.extract.overlay import overlay_frames
+    from aquarium.extract.video import VideoReader
+
     readers = [VideoReader(top)] + ([VideoReader(side)] if side is not None else [])
     views = [calibration.top] + ([calibration.side] if side is not None else [])
     end = int(max(extraction.frames.max(), extraction.lost.max(initial=0))) + 1
