@@ -30,6 +30,13 @@ def unit_clamp(x):
 
 
 @njit(cache=True, inline="always")
+def turned_y(c, s, x, z):
+    """x and z of ``pose.rotate_y`` of a point (x, ., z) by a heading of cos ``c``, sin ``s``:
+    the one y-rotation of the kernels, in numpy's order."""
+    return c * x + s * z, c * z - s * x
+
+
+@njit(cache=True, inline="always")
 def vec(v):
     return v[0], v[1], v[2]
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import float64, njit
 
-from aquarium.motion.capsule_geometry import F1, F2, F3, I1
+from aquarium.motion.capsule_geometry import F1, F2, F3, I1, turned_y
 from aquarium.pose import A0, GX, GY, GZ, RY, RZ
 
 _TURN = 2 * np.pi
@@ -25,9 +25,8 @@ def placed_point(points, row, e, origin, f, c, s, k, m):
     """Point e of packed ``row`` of ``points`` (F, E, 3) m at library scale, placed for fish
     (or plan) f: ``origin[f] + k R_y F p`` with cos / sin ``c``, ``s``, scale ``k`` and flip
     ``m`` (the y mirror); an (x, y, z) tuple, m."""
-    x, y, z = points[row, e, 0], points[row, e, 1], points[row, e, 2]
-    return (origin[f, 0] + k * (c * x + s * z), origin[f, 1] + k * (y * m),
-            origin[f, 2] + k * (c * z - s * x))
+    x, z = turned_y(c, s, points[row, e, 0], points[row, e, 2])
+    return origin[f, 0] + k * x, origin[f, 1] + k * (points[row, e, 1] * m), origin[f, 2] + k * z
 
 
 @njit((F3, I1, float64[:, :], F1, F1, F1, F1), cache=True)
@@ -53,10 +52,10 @@ def place_poses(library, row, cos, sin, scale, y_scale, flip, heading, origin, o
     heading (radians), ``scale`` (K,) body length over the library's, ``origin`` (K, 3) m."""
     for f in range(len(row)):
         p = library[row[f]]
-        x, y, z = p[GX], p[GY], p[GZ]
-        out[f, GX] = (cos[f] * x + sin[f] * z) * scale[f] + origin[f, 0]
-        out[f, GY] = y * y_scale[f] + origin[f, 1]
-        out[f, GZ] = (cos[f] * z - sin[f] * x) * scale[f] + origin[f, 2]
+        x, z = turned_y(cos[f], sin[f], p[GX], p[GZ])
+        out[f, GX] = x * scale[f] + origin[f, 0]
+        out[f, GY] = p[GY] * y_scale[f] + origin[f, 1]
+        out[f, GZ] = z * scale[f] + origin[f, 2]
         # ry - 2 pi floor((ry + pi) / 2 pi) wraps like wrap_angle.
         turned = p[RY] + heading[f]
         out[f, RY] = turned - np.floor((turned + np.pi) * _PER_TURN) * _TURN

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import float64, njit
 
-from aquarium.motion.capsule_geometry import F1, I1
+from aquarium.motion.capsule_geometry import F1, I1, turned_y
 
 _ANY2 = float64[:, :]
 
@@ -39,7 +39,8 @@ def push_bounds(remaining_low, remaining_high, rows, cos, sin, flip, scale, orig
         my = (remaining_low[r, 1] + remaining_high[r, 1]) / 2
         mz = (remaining_low[r, 2] + remaining_high[r, 2]) / 2
         # pose.rotate_y of the box's centre, mirrored; its half-size seen at the heading.
-        centre[0], centre[1], centre[2] = c * mx + s * mz, my * flip[f], c * mz - s * mx
+        centre[0], centre[2] = turned_y(c, s, mx, mz)
+        centre[1] = my * flip[f]
         hx = (remaining_high[r, 0] - remaining_low[r, 0]) / 2
         hy = (remaining_high[r, 1] - remaining_low[r, 1]) / 2
         hz = (remaining_high[r, 2] - remaining_low[r, 2]) / 2

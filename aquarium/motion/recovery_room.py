@@ -17,6 +17,8 @@ from __future__ import annotations
 import numpy as np
 from numba import float64, int64, njit
 
+from aquarium.motion.capsule_geometry import turned_y
+
 _ANY2 = float64[:, :]
 
 
@@ -38,9 +40,8 @@ def path_room(rim, radius, height, first, lower, upper, start, cos, sin, state, 
             low[0] = low[2] = np.inf
             high[0] = high[2] = -np.inf
             for r in range(discs):
-                # pose.rotate_y's x and z of the disc's centre, then its reach.
-                x = c * rim[b, p, r, 0] + s * rim[b, p, r, 1]
-                z = c * rim[b, p, r, 1] - s * rim[b, p, r, 0]
+                # The disc's centre turned to the heading, then its reach.
+                x, z = turned_y(c, s, rim[b, p, r, 0], rim[b, p, r, 1])
                 d = radius[b, p, r]
                 low[0], high[0] = min(low[0], x - d), max(high[0], x + d)
                 low[2], high[2] = min(low[2], z - d), max(high[2], z + d)

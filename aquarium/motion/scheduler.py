@@ -828,18 +828,21 @@ class Scheduler:
     def _candidates_allowed(self, fish: np.ndarray, candidates: np.ndarray) -> np.ndarray:
         """The tank rule (n, W) bool for candidate moves (n, W) of ``fish`` (n,) at their
         segment end (the placement in origin and heading)."""
+        return move_allowed(self.bounds, *self._table_state(fish), candidates)
+
+    def _table_state(self, fish: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """What the table test reads of ``fish`` (n,) at their segment ends: the room (6, n)
+        around their placement, their scales (n,) and heading sectors (n,)."""
         room = box_room(self.lower[fish], self.upper[fish], self.origin[fish])
-        sector = heading_sector(self.heading[fish])
-        return move_allowed(self.bounds, room, self.scale[fish], sector, candidates)
+        return room, self.scale[fish], heading_sector(self.heading[fish])
 
     def _first_allowed(self, fish: np.ndarray, candidates: np.ndarray,
                        keys: np.ndarray) -> np.ndarray:
         """For each of ``fish`` (n,) at its segment end, the candidate (n, W) of greatest
         ``keys`` (n, W) the tank rule allows (the first of equal keys), -1 where none is:
         what ``argmax`` over the allowed ones picks, testing only as many as it needs."""
-        room = box_room(self.lower[fish], self.upper[fish], self.origin[fish])
-        return first_allowed(self.bounds.table, self.bounds.n_sectors, room, self.scale[fish],
-                             heading_sector(self.heading[fish]), candidates, keys)
+        return first_allowed(self.bounds.table, self.bounds.n_sectors, *self._table_state(fish),
+                             candidates, keys)
 
     def _choose_random(self, fish: np.ndarray, state: np.ndarray) -> np.ndarray:
         """A random allowed move (n,) for each of ``fish`` (n,) at a segment end in joint
