@@ -150,6 +150,43 @@ def test_frames_exits_zero_and_no_display_is_one_line(display, tmp_path):
         assert len(lines) == 1 and "no display" in lines[0] and "aquarium render" in lines[0]
 
 
+# Opens a window and reports its GL, the names of the process's threads and the two variables.
+GL_THREAD_PROBE = """
+import json, os
+from aquarium.app.window import Window
+window = Window((320, 180), title="glthread probe", visible=False)
+threads = [open(f"/proc/self/task/{task}/comm").read().strip()
+           for task in os.listdir("/proc/self/task")]
+print(json.dumps({"version": window.ctx.info["GL_VERSION"], "threads": threads,
+                  "environment": [os.environ.get(n) for n in ("mesa_glthread", "MESA_DEBUG")]}))
+window.close()
+"""
+
+
+def probe_gl_thread(env: dict) -> tuple[dict, str]:
+    done = subprocess.run([sys.executable, "-P", "-c", GL_THREAD_PROBE], env=env,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout), done.stderr
+
+
+def test_the_window_runs_mesas_gl_on_a_thread_of_its_own_unless_told_not_to(display):
+    env = {**os.environ, "DISPLAY": display}
+    for name in ("mesa_glthread", "MESA_DEBUG"):
+        env.pop(name, None)
+    asked, err = probe_gl_thread(env)
+    if "Mesa" not in asked["version"]:
+        pytest.skip(f"glthread is Mesa's; this GL is {asked['version']}")
+    # Mesa names its GL thread "<process>:gl0"; the environment is left as it was, and Mesa
+    # says nothing about the option it was given.
+    assert any(name.endswith(":gl0") for name in asked["threads"]), asked["threads"]
+    assert asked["environment"] == [None, None]
+    assert "mesa_glthread" not in err
+    # A user's own setting wins.
+    declined, _ = probe_gl_thread({**env, "mesa_glthread": "false"})
+    assert not any(name.endswith(":gl0") for name in declined["threads"])
+
+
 def test_ctrl_c_completes_the_recording_and_the_pose_log(display, tmp_path):
     env = {**os.environ, "DISPLAY": display}
     log = tmp_path / "poses.csv"

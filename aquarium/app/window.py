@@ -9,8 +9,10 @@ GL 3.3 context) is one :class:`~aquarium.errors.AquariumError` line that points 
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import os
+from collections.abc import Iterator
 
 # imgui-bundle carries GLFW 3.5.1 and points pyglfw at it when imported first; the same GLFW
 # then serves the window and the UI (docs/GL-NOTES.md, Contexts).
@@ -32,6 +34,31 @@ from aquarium.errors import AquariumError
 
 GL_VERSION = (3, 3)
 NO_WINDOW_HINT = "use `aquarium render` to draw pictures and videos without a window"
+# Mesa's drivers, llvmpipe among them, can run the GL on a thread of their own (glthread):
+# draw calls then return at once, and the driver's CPU work (on llvmpipe the vertex shading
+# and triangle setup of every draw) runs beside Python's simulation and panel instead of
+# before them (docs/GL-NOTES.md). Other drivers ignore the variable; a user's own value wins.
+# Mesa says on stderr that the environment set an option unless MESA_DEBUG holds "silent".
+GL_THREAD_SETTINGS = {"mesa_glthread": "true", "MESA_DEBUG": "silent"}
+
+
+@contextlib.contextmanager
+def _gl_thread_asked() -> Iterator[None]:
+    """Within the block (where the display's GL screen and the context are made, when Mesa
+    reads its options) glthread is asked for, unless the user's environment says either way;
+    the environment is as before afterwards, so no other context and no child process
+    inherits it."""
+    if "mesa_glthread" in os.environ:
+        yield
+        return
+    added = {name: value for name, value in GL_THREAD_SETTINGS.items()
+             if name not in os.environ}
+    os.environ.update(added)
+    try:
+        yield
+    finally:
+        for name in added:
+            del os.environ[name]
 
 
 def _glfw_problem() -> str:
@@ -57,15 +84,17 @@ class Window:
             raise AquariumError(f"no display to open a window on (DISPLAY is not set); "
                                 f"{NO_WINDOW_HINT}")
         glfw.ERROR_REPORTING = "ignore"  # failures are checked and reported below, in one line
-        if not glfw.init():
-            raise AquariumError(f"cannot open a window: {_glfw_problem()}; {NO_WINDOW_HINT}")
-        glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, GL_VERSION[0])
-        glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, GL_VERSION[1])
-        glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
-        glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
-        glfw.window_hint(glfw.VISIBLE, visible)
-        glfw.window_hint(glfw.DEPTH_BITS, 24)
-        self.handle = glfw.create_window(int(size[0]), int(size[1]), title, None, None)
+        with _gl_thread_asked():
+            if not glfw.init():
+                raise AquariumError(f"cannot open a window: {_glfw_problem()}; "
+                                    f"{NO_WINDOW_HINT}")
+            glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, GL_VERSION[0])
+            glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, GL_VERSION[1])
+            glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
+            glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
+            glfw.window_hint(glfw.VISIBLE, visible)
+            glfw.window_hint(glfw.DEPTH_BITS, 24)
+            self.handle = glfw.create_window(int(size[0]), int(size[1]), title, None, None)
         if not self.handle:
             problem = _glfw_problem()
             glfw.terminate()
