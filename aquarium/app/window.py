@@ -45,9 +45,9 @@ GL_THREAD_SETTINGS = {"mesa_glthread": "true", "MESA_DEBUG": "silent"}
 @contextlib.contextmanager
 def _gl_thread_asked() -> Iterator[None]:
     """Within the block (where the display's GL screen and the context are made, when Mesa
-    reads its options) glthread is asked for, unless the user's environment says either way;
-    the environment is as before afterwards, so no other context and no child process
-    inherits it."""
+    reads its options) glthread is asked for, unless the user's environment says either way.
+    The environment is as before afterwards: child processes and contexts made later on other
+    displays (the offscreen EGL renderer's) do not inherit the setting."""
     if "mesa_glthread" in os.environ:
         yield
         return
