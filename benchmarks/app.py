@@ -9,9 +9,9 @@ are true, and that simulates exactly one step a frame (the library's frame: what
 steps costs); the rates come from the pass without waiting. Under Xvfb the swap interval does not
 cap the rate (docs/GL-NOTES.md), so these are uncapped frame times. The window runs Mesa's GL
 on a thread of its own, as ``aquarium app`` does (``mesa_glthread=false`` in the environment
-measures without it). ``--scene`` picks the full
-aquarium (the default, what ``aquarium app`` opens) or the bare tank. ``fps_100_paused`` is
-100 fish with a still camera and the simulation paused: what the window's drawing alone allows.
+measures without it). ``--scene`` picks the full aquarium (the default, what ``aquarium app``
+opens) or the bare tank. ``fps_100_paused`` is 100 fish with a still camera and the simulation
+paused: what the window's drawing alone allows.
 """
 
 from __future__ import annotations
