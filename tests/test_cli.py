@@ -42,14 +42,37 @@ def test_help_lists_every_command(capsys):
         assert name in out
 
 
-def test_building_the_command_line_compiles_nothing():
-    # `aquarium --help` and every command's parser stay quick: the motion's kernels are
-    # imported (and, the first time, compiled) only by the commands that run them.
+# What the parsers must not load: the motion's kernels (and their first compile), the GL, the
+# window, the extractor's OpenCV and scipy, the body model.
+HEAVY_MODULES = ("numba", "aquarium.motion.scheduler", "moderngl", "glfw", "imgui_bundle",
+                 "cv2", "scipy", "aquarium.render.scene", "aquarium.body.model")
+
+
+def test_building_the_command_line_loads_nothing_heavy():
+    # `aquarium --help` and every command's parser stay quick: the commands import what they
+    # run when they run.
     code = ("import sys; from aquarium.cli import build_parser; build_parser(); "
-            "print('numba' in sys.modules, 'aquarium.motion.scheduler' in sys.modules)")
+            f"print([m for m in {HEAVY_MODULES!r} if m in sys.modules])")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
-    assert out.split() == ["False", "False"]
+    assert out.strip() == "[]"
+
+
+@pytest.mark.parametrize("package", ["aquarium.render", "aquarium.body"])
+def test_the_packages_public_names_are_their_modules_objects(package):
+    # The packages import their public names when first asked for (aquarium.lazy_exports).
+    code = (f"import importlib, sys; p = importlib.import_module({package!r}); "
+            "homes = p._HOMES; "
+            "same = all(getattr(p, n) is getattr(importlib.import_module(h), n) "
+            "for n, h in homes.items()); "
+            "listed = set(homes) <= set(dir(p)) and sorted(homes) == p.__all__; "
+            "print(same, listed)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.split() == ["True", "True"]
+    missing = subprocess.run([sys.executable, "-c", f"import {package} as p; p.no_such_name"],
+                             capture_output=True, text=True)
+    assert missing.returncode != 0 and "has no attribute 'no_such_name'" in missing.stderr
 
 
 def test_a_slow_start_says_why_and_a_quick_one_says_nothing(capsys):

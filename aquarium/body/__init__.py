@@ -6,9 +6,15 @@ Public surface::
     from aquarium.body import FishShape, FishModel, joint_positions
 """
 
-from aquarium.body.mesh import FishMesh
-from aquarium.body.model import LEVELS, SILHOUETTE_LEVEL, FishModel
-from aquarium.body.shape import FishShape
-from aquarium.body.skeleton import joint_positions
+from aquarium.lazy_exports import lazy_exports
 
-__all__ = ["LEVELS", "SILHOUETTE_LEVEL", "FishMesh", "FishModel", "FishShape", "joint_positions"]
+_HOMES = {
+    "LEVELS": "aquarium.body.levels",
+    "SILHOUETTE_LEVEL": "aquarium.body.levels",
+    "FishMesh": "aquarium.body.mesh",
+    "FishModel": "aquarium.body.model",
+    "FishShape": "aquarium.body.shape",
+    "joint_positions": "aquarium.body.skeleton",
+}
+__all__ = sorted(_HOMES)
+__getattr__, __dir__ = lazy_exports(__name__, _HOMES)

@@ -12,15 +12,11 @@ import numpy as np
 
 from aquarium.body import silhouette as _silhouette
 from aquarium.body.fins import Fin, carp_fins, fin_arrays
+from aquarium.body.levels import LEVELS, SILHOUETTE_LEVEL
 from aquarium.body.mesh import FishMesh, build_mesh
 from aquarium.body.net import BodyNet
 from aquarium.body.shape import FishShape
 from aquarium.views import OrthoView
-
-# (along, around, fin detail) per level, finest first: ≈ 1950, 600, 200 and 116 triangles.
-LEVELS = ((30, 32, 0), (18, 16, 1), (9, 10, 2), (8, 6, 3))
-# The level silhouettes are filled from: smooth enough for matching at video resolution.
-SILHOUETTE_LEVEL = 1
 
 
 def fin_detail(around: int) -> int:

@@ -15,7 +15,6 @@ from aquarium.body.shape_file import shape_path_for, write_shape
 from aquarium.commands._args import add_video_pair, non_negative_int, positive_int
 from aquarium.errors import AquariumError
 from aquarium.fileio import check_writable
-from aquarium.media import video_writer
 from aquarium.motion.library import write_library
 from aquarium.motion.segmentation import SegmentationRules, segment_track
 from aquarium.pose import PoseTrack, write_poses
@@ -150,6 +149,7 @@ def write_overlay(path, top, side, calibration, extraction, start: int) -> None:
     """Both views side by side with the fit drawn on them, frames ``start`` on."""
     from aquarium.extract.overlay import overlay_frames
     from aquarium.extract.video import VideoReader
+    from aquarium.media import video_writer
 
     readers = [VideoReader(top)] + ([VideoReader(side)] if side is not None else [])
     views = [calibration.top] + ([calibration.side] if side is not None else [])

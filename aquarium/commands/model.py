@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aquarium.body import LEVELS, FishModel, FishShape
-from aquarium.body.obj import write_obj
+from aquarium.body.levels import LEVELS
 from aquarium.errors import AquariumError
 from aquarium.fileio import check_writable
 from aquarium.pose import PARAMS
@@ -87,6 +86,9 @@ def _level(text: str) -> int:
 
 
 def run(args) -> int:
+    from aquarium.body import FishModel, FishShape
+    from aquarium.body.obj import write_obj
+
     pose = parse_pose(args.pose)
     length = _length(args.length)
     level = _level(args.level)

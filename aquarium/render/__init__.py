@@ -9,20 +9,19 @@ Public surface::
     )
 """
 
-from aquarium.media import video_writer, write_png
-from aquarium.render.cameras import Camera, OrbitCamera, OrthoCamera
-from aquarium.render.context import RenderTarget, check_gl_error, create_offscreen_context
-from aquarium.render.scene import Lighting, Scene
+from aquarium.lazy_exports import lazy_exports
 
-__all__ = [
-    "Camera",
-    "Lighting",
-    "OrbitCamera",
-    "OrthoCamera",
-    "RenderTarget",
-    "Scene",
-    "check_gl_error",
-    "create_offscreen_context",
-    "video_writer",
-    "write_png",
-]
+_HOMES = {
+    "Camera": "aquarium.render.cameras",
+    "Lighting": "aquarium.render.scene",
+    "OrbitCamera": "aquarium.render.cameras",
+    "OrthoCamera": "aquarium.render.cameras",
+    "RenderTarget": "aquarium.render.context",
+    "Scene": "aquarium.render.scene",
+    "check_gl_error": "aquarium.render.context",
+    "create_offscreen_context": "aquarium.render.context",
+    "video_writer": "aquarium.media",
+    "write_png": "aquarium.media",
+}
+__all__ = sorted(_HOMES)
+__getattr__, __dir__ = lazy_exports(__name__, _HOMES)
