@@ -22,6 +22,13 @@ from aquarium.pose import A0, A3, GX, RY, RZ
 
 PANEL_WIDTH = 330  # window pixels
 PANEL_TITLE = "Aquarium"  # the ImGui window's name: its draw lists are owned by it
+# The stage times are the app thread's wall times, taken without waiting for the GL, which
+# draws on threads of its own (the rasteriser's, and Mesa's glthread): its work shows where
+# the frame first waits for it, in presenting.
+STAGES_TOOLTIP = ("Time of each stage on the app's thread.\n"
+                  "The GL draws on threads of its own: the frame\n"
+                  "waits for it when presenting. benchmarks/app.py\n"
+                  "waits after each stage for the true split.")
 # Combined once: an enum flag's "|" costs microseconds of Python every frame.
 _PANEL_FLAGS = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize
 PLOT_HEIGHT = 110
@@ -108,7 +115,9 @@ def _header(stats: FrameStats) -> None:
     imgui.text(f"{fps:5.1f} fps   {ms['frame_ms']:5.2f} ms a frame")
     imgui.text_disabled(f"sim {ms['simulate_ms']:.1f}  upload {ms['upload_ms']:.1f}  draw "
                         f"{ms['draw_ms']:.1f} ms")
-    imgui.text_disabled(f"ui {ms['ui_ms']:.1f}  present {ms['present_ms']:.1f} ms")
+    imgui.set_item_tooltip(STAGES_TOOLTIP)
+    imgui.text_disabled(f"ui {ms['ui_ms']:.1f}  present + wait {ms['present_ms']:.1f} ms")
+    imgui.set_item_tooltip(STAGES_TOOLTIP)
     if stats.recording:
         imgui.text_colored((1.0, 0.25, 0.2, 1.0), "REC")
 
