@@ -39,7 +39,8 @@ NO_WINDOW_HINT = "use `aquarium render` to draw pictures and videos without a wi
 # and triangle setup of every draw) runs beside Python's simulation and panel instead of
 # before them (docs/GL-NOTES.md). Other drivers ignore the variable; a user's own value wins.
 # Mesa says on stderr that the environment set an option unless MESA_DEBUG holds "silent".
-GL_THREAD_SETTINGS = {"mesa_glthread": "true", "MESA_DEBUG": "silent"}
+GL_THREAD_VARIABLE = "mesa_glthread"
+GL_THREAD_SETTINGS = {GL_THREAD_VARIABLE: "true", "MESA_DEBUG": "silent"}
 
 
 @contextlib.contextmanager
@@ -48,7 +49,7 @@ def _gl_thread_asked() -> Iterator[None]:
     reads its options) glthread is asked for, unless the user's environment says either way.
     The environment is as before afterwards: child processes and contexts made later on other
     displays (the offscreen EGL renderer's) do not inherit the setting."""
-    if "mesa_glthread" in os.environ:
+    if GL_THREAD_VARIABLE in os.environ:
         yield
         return
     added = {name: value for name, value in GL_THREAD_SETTINGS.items()
